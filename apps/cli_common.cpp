@@ -1,0 +1,73 @@
+#include "cli_common.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "core/config.hpp"
+
+namespace morphnav::cli {
+
+int runGuarded(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const core::ConfigError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << "\n";
+    return kExitRuntimeFault;
+  }
+}
+
+void printJson(const nlohmann::json& doc) {
+  std::cout << doc.dump() << std::endl;
+}
+
+Table::Table(std::vector<std::string> header) {
+  rows_.push_back(std::move(header));
+}
+
+void Table::row(std::vector<std::string> cells) {
+  rows_.push_back(std::move(cells));
+}
+
+void Table::print(std::ostream& os) const {
+  std::vector<std::size_t> width;
+  for (const auto& r : rows_) {
+    if (width.size() < r.size()) width.resize(r.size(), 0);
+    for (std::size_t i = 0; i < r.size(); ++i)
+      width[i] = std::max(width[i], r[i].size());
+  }
+  for (std::size_t ri = 0; ri < rows_.size(); ++ri) {
+    const auto& r = rows_[ri];
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      // First column left-aligned (labels), the rest right-aligned (numbers).
+      if (i == 0) {
+        os << std::left << std::setw(static_cast<int>(width[i])) << r[i];
+      } else {
+        os << "  " << std::right << std::setw(static_cast<int>(width[i])) << r[i];
+      }
+    }
+    os << "\n";
+    if (ri == 0) {
+      std::size_t total = 0;
+      for (std::size_t i = 0; i < width.size(); ++i)
+        total += width[i] + (i ? 2 : 0);
+      os << std::string(total, '-') << "\n";
+    }
+  }
+}
+
+std::string fmt(double v, int digits) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(digits) << v;
+  return os.str();
+}
+
+}  // namespace morphnav::cli

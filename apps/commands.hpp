@@ -1,0 +1,11 @@
+#pragma once
+// Subcommand registration: each cmd_<name>.cpp adds one subcommand to the app and stores its
+// exit code in `exit_code` when it runs.
+
+#include <CLI/CLI.hpp>
+
+namespace morphnav::cli {
+
+void registerProfileCommand(CLI::App& app, int& exit_code);
+
+}  // namespace morphnav::cli

@@ -1,0 +1,13 @@
+# All dependencies are Debian packages installed by scripts/bootstrap.sh.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+if(MORPHNAV_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(MORPHNAV_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()

@@ -1,0 +1,4 @@
+morphnav_add_test(test_core
+  SOURCES test_geometry.cpp test_frames.cpp test_clock.cpp test_config.cpp
+  DEPS morphnav::core
+  LABELS sanitize)

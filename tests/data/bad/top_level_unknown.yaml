@@ -1,0 +1,6 @@
+# expect: planner line 5
+robot:
+  name: m4
+  mass_kg: 6.0
+planner:
+  radius: 1.0

@@ -1,0 +1,4 @@
+# expect: robot.mass_kg line 4
+robot:
+  name: m4
+  mass_kg: heavy
