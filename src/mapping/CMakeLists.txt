@@ -1,0 +1,3 @@
+morphnav_add_library(mapping
+  SOURCES costmap_2d.cpp
+  DEPS morphnav::core)
