@@ -83,12 +83,13 @@ class World {
  private:
   struct BvhNode {
     core::Aabb box;
-    int left = -1;  ///< inner node: children left, left + 1 ... stored as indices
+    int left = -1;  ///< inner node: child indices into nodes_; -1 for a leaf
     int right = -1;
-    int first = 0;  ///< leaf: range in order_
+    int first = 0;  ///< leaf: range [first, first + count) of order_
     int count = 0;
   };
   int buildBvh(int first, int count);
+  /// Calls visit(solid_id) for every solid whose bounds overlap `query`.
   template <typename Visit>
   void visitOverlapping(const core::Aabb& query, Visit&& visit) const;
 
@@ -97,7 +98,8 @@ class World {
   std::vector<Solid> solids_;
   std::vector<int> obstacle_ids_, platform_ids_;
   std::vector<core::Aabb> solid_boxes_;
-  std::vector<int> order_;  ///< solid ids permuted so that BVH leaves are ranges
+  std::vector<core::Vec2> cos_sin_;  ///< (cos yaw, sin yaw) per solid
+  std::vector<int> order_;           ///< solid ids permuted so that BVH leaves are ranges
   std::vector<BvhNode> nodes_;
 };
 

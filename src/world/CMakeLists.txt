@@ -1,0 +1,3 @@
+morphnav_add_library(world
+  SOURCES world.cpp
+  DEPS morphnav::core)
