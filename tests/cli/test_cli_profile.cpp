@@ -10,7 +10,7 @@
 
 #include "../support/run_process.hpp"
 
-using morphnav::testing::runCommand;
+using morphnav::testutil::runCommand;
 namespace fs = std::filesystem;
 
 namespace {

@@ -10,7 +10,7 @@
 #include <sstream>
 #include <string>
 
-namespace morphnav::testing {
+namespace morphnav::testutil {
 
 struct ProcessResult {
   int exit_code = -1;
@@ -41,4 +41,4 @@ inline ProcessResult runCommand(const std::string& command) {
   return r;
 }
 
-}  // namespace morphnav::testing
+}  // namespace morphnav::testutil
