@@ -1,0 +1,8 @@
+scenario:
+  name: bad
+world:
+  bounds_m: {min: [-5, -5, 0], max: [5, 5, 4]}
+  ground_height_m: .nan
+start: {position_m: [-3, -3]}
+goals:
+  - {position_m: [3, 3]}
