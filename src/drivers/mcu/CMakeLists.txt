@@ -1,0 +1,44 @@
+# MCU serial link (docs/mcu-protocol.md).
+#  morphnav::mcu_firmware  portable firmware core + protocol codec (no heap, exceptions or RTTI)
+#  morphnav::mcu           host driver: robot::BaseController over a drivers::ByteStream
+set(mcu_firmware_sources
+  ${CMAKE_CURRENT_SOURCE_DIR}/firmware/cobs.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/firmware/crc16.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/firmware/frame.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/firmware/mcu_core.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/firmware/messages.cpp)
+set(mcu_firmware_flags -fno-exceptions -fno-rtti -fno-threadsafe-statics)
+
+morphnav_add_library(mcu_firmware SOURCES ${mcu_firmware_sources})
+target_compile_options(morphnav_mcu_firmware PRIVATE ${mcu_firmware_flags})
+
+# morphnav_mcu_link_check(<target> [EXTRA_SOURCES ...] [EXCLUDE_FROM_ALL]): links the firmware
+# objects freestanding (-nostdlib, no sanitizers, no stack protector) with only the stubs in
+# firmware/no_alloc_check.cpp, so operator new / malloc / exceptions are undefined references
+# and fail the build. The objects are linked directly (not from an archive), so every function
+# is checked, used or not. Defined here, also used by tests/drivers/mcu (canaries).
+function(morphnav_mcu_link_check target)
+  cmake_parse_arguments(ARG "EXCLUDE_FROM_ALL" "" "EXTRA_SOURCES" ${ARGN})
+  set(dir ${PROJECT_SOURCE_DIR}/src/drivers/mcu/firmware)
+  set(exclude "")
+  if(ARG_EXCLUDE_FROM_ALL)
+    set(exclude EXCLUDE_FROM_ALL)
+  endif()
+  add_executable(${target} ${exclude} ${dir}/cobs.cpp ${dir}/crc16.cpp ${dir}/frame.cpp
+    ${dir}/mcu_core.cpp ${dir}/messages.cpp ${dir}/no_alloc_check.cpp ${ARG_EXTRA_SOURCES})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_options(${target} PRIVATE -fno-exceptions -fno-rtti -fno-threadsafe-statics
+    -ffreestanding -fno-stack-protector -fno-sanitize=all -fno-pie -Wall -Wextra -Wpedantic)
+  if(MORPHNAV_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  # Replace (not append to) the directory's link options, which may carry -fsanitize=...
+  set_property(TARGET ${target} PROPERTY LINK_OPTIONS -nostdlib -nostartfiles -static -no-pie)
+  set_property(TARGET ${target} PROPERTY POSITION_INDEPENDENT_CODE OFF)
+endfunction()
+
+morphnav_mcu_link_check(mcu_firmware_no_alloc_check)
+
+morphnav_add_library(mcu
+  SOURCES mcu_base_controller.cpp
+  DEPS morphnav::mcu_firmware morphnav::robot morphnav::core)
