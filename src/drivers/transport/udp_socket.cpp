@@ -84,8 +84,7 @@ UdpSocket UdpSocket::bind(const std::string& local) {
   s.server_ = true;
   s.description_ = "udp server " + ep.str();
   s.fd_ = openSocket(r.family, ep.str());
-  const int one = 1;
-  ::setsockopt(s.fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof(one));
+  // No SO_REUSEADDR: on Linux it would let two UDP servers share a port silently.
   if (::bind(s.fd_, reinterpret_cast<const sockaddr*>(&r.addr), r.len) != 0)
     throw TransportError(osError(s.description_ + ": bind"));
   return s;

@@ -74,7 +74,7 @@ TEST(UdpSocket, BadAddressesAreErrors) {
 
 TEST(UdpSocket, PortInUseIsAnError) {
   UdpSocket a = UdpSocket::bind("127.0.0.1:0");
-  // SO_REUSEADDR does not allow two unicast UDP binds to the same port on Linux.
+  // A second server on the same port must fail loudly rather than share the traffic.
   EXPECT_THROW(UdpSocket::bind("127.0.0.1:" + std::to_string(a.localPort())), TransportError);
   EXPECT_NE(a.describe().find("udp server"), std::string::npos);
 }
