@@ -1,0 +1,275 @@
+#include "sim/air_vehicle.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/clock.hpp"
+#include "core/units.hpp"
+
+namespace morphnav::sim {
+namespace {
+using core::Vec3;
+
+// ArduPilot's sqrt_controller: linear near the target, sqrt (constant deceleration) far away.
+double sqrtController(double error, double p, double accel) {
+  const double linear_dist = accel / (p * p);
+  const double e = std::abs(error);
+  const double out = e > linear_dist ? std::sqrt(2.0 * accel * (e - 0.5 * linear_dist)) : p * e;
+  return std::copysign(out, error);
+}
+
+Eigen::Vector2d limitNorm(const Eigen::Vector2d& v, double max) {
+  const double n = v.norm();
+  return n > max ? Eigen::Vector2d(v * (max / n)) : v;
+}
+}  // namespace
+
+const char* flightPhaseName(FlightPhase phase) {
+  switch (phase) {
+    case FlightPhase::kDisarmed:
+      return "disarmed";
+    case FlightPhase::kArmedLanded:
+      return "armed_landed";
+    case FlightPhase::kTakingOff:
+      return "taking_off";
+    case FlightPhase::kFlying:
+      return "flying";
+    case FlightPhase::kLanding:
+      return "landing";
+  }
+  return "?";
+}
+
+AirVehicle::AirVehicle(const robot::RobotProfile& profile, const AirSimParams& params,
+                       double step_s, std::uint64_t seed)
+    : profile_(profile),
+      params_(params),
+      latency_ns_(core::secondsToNs(params.command_latency_s)),
+      delay_steps_(static_cast<std::size_t>(std::llround(params.feedback_delay_s / step_s))),
+      rng_(makeRng(seed, RngStream::kWind)) {}
+
+void AirVehicle::reset(const Vec3& position, double yaw) {
+  phase_ = FlightPhase::kDisarmed;
+  p_ = position;
+  v_ = a_rotor_ = a_cmd_ = vel_integral_ = Vec3::Zero();
+  on_surface_ = true;
+  touch_time_ = 0.0;
+  yaw_ = target_yaw_ = yaw;
+  yaw_rate_ = yaw_rate_cmd_ = 0.0;
+  has_target_ = false;
+  queue_.clear();
+  history_.clear();
+  thrust_n_ = 0.0;
+}
+
+bool AirVehicle::arm() {
+  if (!landed()) return false;
+  phase_ = FlightPhase::kArmedLanded;
+  return true;
+}
+
+bool AirVehicle::disarm(bool force) {
+  if (!landed() && !force) return false;
+  phase_ = FlightPhase::kDisarmed;
+  queue_.clear();
+  has_target_ = false;
+  return true;
+}
+
+bool AirVehicle::takeoff(double altitude_above_surface) {
+  if (phase_ != FlightPhase::kArmedLanded || !(altitude_above_surface > 0.0)) return false;
+  queue_.push_back({CmdKind::kTakeoff, now_ns_ + latency_ns_, Vec3::Zero(), std::nullopt,
+                    std::min(altitude_above_surface, profile_.air.max_altitude)});
+  return true;
+}
+
+bool AirVehicle::land() {
+  if (landed()) return false;
+  queue_.push_back({CmdKind::kLand, now_ns_ + latency_ns_, Vec3::Zero(), std::nullopt, 0.0});
+  return true;
+}
+
+void AirVehicle::setPositionTarget(const Vec3& position, std::optional<double> yaw) {
+  if (!position.allFinite() || (yaw && !std::isfinite(*yaw))) return;
+  queue_.push_back({CmdKind::kTarget, now_ns_ + latency_ns_, position, yaw, 0.0});
+}
+
+std::optional<Vec3> AirVehicle::activeTarget() const {
+  if (!has_target_) return std::nullopt;
+  return target_;
+}
+
+std::vector<AirEvent> AirVehicle::takeEvents() {
+  std::vector<AirEvent> out;
+  out.swap(events_);
+  return out;
+}
+
+core::Quat AirVehicle::orientation() const {
+  const Vec3 thrust_dir = a_rotor_ + Vec3(0, 0, profile_.gravity);
+  const core::Quat tilt = core::Quat::FromTwoVectors(Vec3::UnitZ(), thrust_dir.normalized());
+  return (tilt * core::quatFromYaw(yaw_)).normalized();
+}
+
+void AirVehicle::apply(const Command& c, double surface_z) {
+  switch (c.kind) {
+    case CmdKind::kTakeoff:
+      if (phase_ != FlightPhase::kArmedLanded) return;  // disarmed meanwhile
+      phase_ = FlightPhase::kTakingOff;
+      target_ = Vec3(p_.x(), p_.y(), surface_z + c.altitude);
+      target_yaw_ = yaw_;
+      has_target_ = true;
+      return;
+    case CmdKind::kLand:
+      if (landed()) return;
+      phase_ = FlightPhase::kLanding;
+      target_ = p_;
+      return;
+    case CmdKind::kTarget:
+      // ArduCopter ignores guided targets until airborne; a target ends the take-off climb.
+      if (landed() || phase_ == FlightPhase::kLanding) return;
+      phase_ = FlightPhase::kFlying;
+      target_ = c.position;
+      if (c.yaw) target_yaw_ = *c.yaw;
+      has_target_ = true;
+      return;
+  }
+}
+
+Vec3 AirVehicle::wind(double dt) {
+  if (!params_.wind_enabled) return Vec3::Zero();
+  const double a = std::exp(-dt / params_.gust_time_constant_s);
+  const double b = std::sqrt(1.0 - a * a) * params_.gust_sigma_mps;
+  for (int i = 0; i < 3; ++i)
+    gust_[i] = a * gust_[i] + b * rng_.gaussian();
+  return params_.wind_mean_mps + gust_;
+}
+
+void AirVehicle::control(double dt, double surface_z, const Estimate& est) {
+  const auto& lim = profile_.air;
+  const double g = profile_.gravity;
+  // Velocity demand. Landing descends at a rate, holding the position where LAND began.
+  Eigen::Vector2d e_xy = (target_ - est.p).head<2>();
+  Eigen::Vector2d v_xy =
+      limitNorm(e_xy.normalized() * sqrtController(e_xy.norm(), params_.pos_p_xy, lim.max_accel),
+                lim.max_speed);
+  if (e_xy.norm() < 1e-12) v_xy.setZero();
+  double v_z;
+  if (phase_ == FlightPhase::kLanding) {
+    const double height = est.p.z() - surface_z;
+    v_z = -(height > params_.land_slow_height_m ? lim.descent_rate : params_.land_speed_mps);
+  } else {
+    v_z = std::clamp(sqrtController(target_.z() - est.p.z(), params_.pos_p_z, params_.max_accel_z),
+                     -lim.descent_rate, lim.climb_rate);
+  }
+  // PI velocity loop -> acceleration demand within the accel and lean limits.
+  const Eigen::Vector2d ev = v_xy - est.v.head<2>();
+  const double a_xy_max = std::min(lim.max_accel, g * std::tan(params_.max_lean_rad));
+  Eigen::Vector2d integ = vel_integral_.head<2>() + params_.vel_i_xy * ev * dt;
+  integ = limitNorm(integ, 0.5 * a_xy_max);
+  vel_integral_.head<2>() = integ;
+  const Eigen::Vector2d a_xy = limitNorm(params_.vel_p_xy * ev + integ, a_xy_max);
+  const double a_z =
+      std::clamp(params_.vel_p_z * (v_z - est.v.z()), -params_.max_accel_z, params_.max_accel_z);
+  const Vec3 a_des(a_xy.x(), a_xy.y(), a_z);
+  // Jerk limit on the demand, then the first-order attitude (xy) and thrust (z) response.
+  const Vec3 da = a_des - a_cmd_;
+  const double max_da = params_.max_jerk * dt;
+  a_cmd_ += da.norm() > max_da ? Vec3(da * (max_da / da.norm())) : da;
+  const double kxy = 1.0 - std::exp(-dt / params_.attitude_time_constant_s);
+  const double kz = 1.0 - std::exp(-dt / params_.thrust_time_constant_s);
+  a_rotor_.x() += kxy * (a_cmd_.x() - a_rotor_.x());
+  a_rotor_.y() += kxy * (a_cmd_.y() - a_rotor_.y());
+  a_rotor_.z() += kz * (a_cmd_.z() - a_rotor_.z());
+
+  // Heading: sqrt controller on the delayed yaw, rate and yaw-acceleration limits, lag.
+  const double rate_des = std::clamp(
+      sqrtController(core::angleDiff(target_yaw_, est.yaw), params_.yaw_p, params_.yaw_accel_max),
+      -lim.max_yaw_rate, lim.max_yaw_rate);
+  yaw_rate_cmd_ +=
+      std::clamp(rate_des - yaw_rate_cmd_, -params_.yaw_accel_max * dt, params_.yaw_accel_max * dt);
+  yaw_rate_ += (1.0 - std::exp(-dt / params_.yaw_time_constant_s)) * (yaw_rate_cmd_ - yaw_rate_);
+}
+
+void AirVehicle::step(double dt, double surface_z) {
+  now_ns_ += core::secondsToNs(dt);
+  while (!queue_.empty() && queue_.front().due_ns <= now_ns_) {
+    apply(queue_.front(), surface_z);
+    queue_.pop_front();
+  }
+  history_.push_back({p_, v_, yaw_});
+  while (history_.size() > delay_steps_ + 1)
+    history_.pop_front();
+  const Estimate est = history_.front();
+
+  const double g = profile_.gravity;
+  const bool powered = phase_ == FlightPhase::kTakingOff || phase_ == FlightPhase::kFlying ||
+                       phase_ == FlightPhase::kLanding;
+  if (powered) {
+    control(dt, surface_z, est);
+  } else {
+    a_rotor_ = a_cmd_ = vel_integral_ = Vec3::Zero();
+    yaw_rate_ = yaw_rate_cmd_ = 0.0;
+  }
+  // Thrust saturation: scale the demand so the total stays within the rotors' maximum.
+  const double max_thrust = profile_.rotor_motors * profile_.max_thrust_per_rotor_kgf * g;
+  Vec3 thrust = profile_.mass * (a_rotor_ + Vec3(0, 0, g));
+  if (thrust.norm() > max_thrust) {
+    thrust *= max_thrust / thrust.norm();
+    a_rotor_ = thrust / profile_.mass - Vec3(0, 0, g);
+  }
+  thrust_n_ = powered ? thrust.norm() : 0.0;
+
+  const Vec3 w = wind(dt);
+  if (powered) {
+    const Vec3 rel = v_ - w;
+    const Vec3 accel = a_rotor_ - params_.drag_coefficient * rel.norm() * rel / profile_.mass;
+    v_ += accel * dt;
+    p_ += v_ * dt;
+    yaw_ = core::wrapAngle(yaw_ + yaw_rate_ * dt);
+  }
+  contact(dt, surface_z);
+}
+
+void AirVehicle::contact(double dt, double surface_z) {
+  const bool touching = p_.z() <= surface_z + 1e-4;
+  if (!touching) {
+    if (on_surface_) events_.push_back({AirEvent::Type::kTookOff, v_.z()});
+    on_surface_ = false;
+    touch_time_ = 0.0;
+    if (phase_ == FlightPhase::kTakingOff && std::abs(target_.z() - p_.z()) < 0.1)
+      phase_ = FlightPhase::kFlying;
+    return;
+  }
+  const bool touchdown = !on_surface_;
+  on_surface_ = true;
+  if (touchdown && v_.z() < -params_.hard_landing_speed_mps)
+    events_.push_back({AirEvent::Type::kHardLanding, v_.z()});
+  p_.z() = surface_z;
+  if (v_.z() < 0.0) v_.z() = 0.0;
+  v_.head<2>() *= std::exp(-dt / 0.05);  // skids to a stop on the surface
+  if (landed()) {
+    v_.setZero();
+    return;
+  }
+  // Land detector: on the surface, not climbing away, for land_detect_s.
+  const bool wants_down = phase_ == FlightPhase::kLanding || a_rotor_.z() <= 0.0;
+  touch_time_ = wants_down ? touch_time_ + dt : 0.0;
+  if (touch_time_ >= params_.land_detect_s) {
+    const bool was_landing = phase_ == FlightPhase::kLanding;
+    events_.push_back({AirEvent::Type::kLanded, 0.0});
+    phase_ = was_landing ? FlightPhase::kDisarmed : FlightPhase::kArmedLanded;  // LAND disarms
+    has_target_ = false;
+    v_.setZero();
+    a_rotor_ = a_cmd_ = vel_integral_ = Vec3::Zero();
+    touch_time_ = 0.0;
+  }
+}
+
+void AirVehicle::blockAt(const Vec3& position) {
+  p_ = position;
+  v_.setZero();
+  a_cmd_ = a_rotor_ = vel_integral_ = Vec3::Zero();
+}
+
+}  // namespace morphnav::sim
