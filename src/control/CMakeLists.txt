@@ -1,0 +1,3 @@
+morphnav_add_library(control
+  SOURCES footprint_checker.cpp dwa_local_planner.cpp
+  DEPS morphnav::core morphnav::robot morphnav::mapping)

@@ -1,0 +1,94 @@
+#include "control/footprint_checker.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/units.hpp"
+
+namespace morphnav::control {
+
+std::uint8_t inflationCostAt(double distance, double inscribed_radius, double inflation_radius,
+                             double decay) {
+  if (distance <= 0.0) return mapping::kLethalObstacle;
+  if (distance <= inscribed_radius) return mapping::kInscribedInflatedObstacle;
+  if (distance > inflation_radius) return mapping::kFreeSpace;
+  return static_cast<std::uint8_t>(252.0 * std::exp(-decay * (distance - inscribed_radius)));
+}
+
+FootprintChecker::FootprintChecker(const robot::BoxSize& footprint, double resolution,
+                                   std::optional<InflationShape> inflation)
+    : footprint_(footprint), resolution_(resolution), circumscribed_cost_(0) {
+  cells_.resize(kHeadings);
+  const double hl = 0.5 * footprint.length, hw = 0.5 * footprint.width;
+  const int r = static_cast<int>(std::ceil(footprint.circumscribedRadius() / resolution)) + 1;
+  for (int h = 0; h < kHeadings; ++h) {
+    const double yaw = 2.0 * core::kPi * h / kHeadings;
+    const double c = std::cos(yaw), s = std::sin(yaw);
+    for (int dy = -r; dy <= r; ++dy) {
+      for (int dx = -r; dx <= r; ++dx) {
+        // A cell belongs to the footprint when any part of it may overlap the rectangle:
+        // test the cell centre against the rectangle grown by half a cell diagonal.
+        const double px = dx * resolution, py = dy * resolution;
+        const double lx = c * px + s * py, ly = -s * px + c * py;
+        const double grow = 0.5 * resolution * std::sqrt(2.0);
+        if (std::abs(lx) <= hl + grow && std::abs(ly) <= hw + grow) cells_[h].push_back({dx, dy});
+      }
+    }
+  }
+  for (const auto& cells : cells_) {
+    for (const auto& [dx, dy] : cells)
+      reach_cells_ = std::max({reach_cells_, std::abs(dx), std::abs(dy)});
+  }
+  if (inflation) {
+    // Inflation measures cell-centre distances, so a lethal footprint cell at offset (dx, dy)
+    // gives the centre cell at least the cost at hypot(dx, dy) * resolution.
+    double reach = 0.0;
+    for (const auto& cells : cells_) {
+      for (const auto& [dx, dy] : cells)
+        reach = std::max(reach, std::hypot(dx, dy) * resolution);
+    }
+    circumscribed_cost_ = inflationCostAt(reach, inflation->inscribed_radius,
+                                          inflation->inflation_radius, inflation->decay);
+  }
+}
+
+FootprintCost FootprintChecker::check(const mapping::Costmap2D& map, const core::Pose2& pose,
+                                      bool allow_unknown) const {
+  FootprintCost out;
+  int mx = 0, my = 0;
+  if (!map.worldToMap(pose.x, pose.y, mx, my)) {
+    out.collision = true;
+    out.center_cost = mapping::kNoInformation;
+    return out;
+  }
+  out.center_cost = map.cost(mx, my);
+  if (out.center_cost == mapping::kNoInformation) {
+    out.collision = !allow_unknown;
+    return out;
+  }
+  if (out.center_cost >= mapping::kInscribedInflatedObstacle) {
+    out.collision = true;
+    return out;
+  }
+  // Shortcut, unless the footprint may stick out of the map (off-map counts as collision).
+  const bool inside = mx >= reach_cells_ && my >= reach_cells_ && mx < map.sizeX() - reach_cells_ &&
+                      my < map.sizeY() - reach_cells_;
+  if (inside && circumscribed_cost_ > 0 && out.center_cost < circumscribed_cost_) return out;
+  double yaw = std::fmod(pose.yaw, 2.0 * core::kPi);
+  if (yaw < 0) yaw += 2.0 * core::kPi;
+  const int bin = static_cast<int>(std::lround(yaw / (2.0 * core::kPi) * kHeadings)) % kHeadings;
+  for (const auto& [dx, dy] : cells_[bin]) {
+    const int qx = mx + dx, qy = my + dy;
+    if (!map.inBounds(qx, qy)) {
+      out.collision = true;
+      return out;
+    }
+    if (map.cost(qx, qy) == mapping::kLethalObstacle) {
+      out.collision = true;
+      return out;
+    }
+  }
+  return out;
+}
+
+}  // namespace morphnav::control
