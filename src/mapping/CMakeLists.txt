@@ -1,3 +1,7 @@
+find_package(octomap REQUIRED)
 morphnav_add_library(mapping
-  SOURCES costmap_2d.cpp
-  DEPS morphnav::core)
+  SOURCES costmap_2d.cpp occupancy_map.cpp costmap_builder.cpp
+  DEPS morphnav::core morphnav::robot morphnav::world
+  PRIVATE_DEPS ${OCTOMAP_LIBRARIES})
+target_include_directories(morphnav_mapping SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(morphnav_mapping PUBLIC ${OCTOMAP_LIBRARIES})

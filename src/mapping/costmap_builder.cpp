@@ -1,0 +1,237 @@
+#include "mapping/costmap_builder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <octomap/OcTree.h>
+
+#include "mapping/edt.hpp"
+
+namespace morphnav::mapping {
+namespace {
+
+constexpr std::uint8_t kRawFree = 0, kRawLethal = 1, kRawUnknown = 2;
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+struct Span {
+  float z0, z1;
+};
+
+}  // namespace
+
+CostmapParams CostmapParams::fromProfile(const robot::RobotProfile& profile,
+                                         const world::MapSettings& s) {
+  CostmapParams p;
+  p.resolution = s.resolution;
+  p.band_min = s.band_min;
+  p.band_max = profile.ugv.height + s.band_margin;
+  p.inscribed_radius = profile.ugv.inscribedRadius();
+  p.inflation_radius = std::max(s.inflation_radius, p.inscribed_radius);
+  p.cost_scaling = s.cost_scaling;
+  p.floor_thickness = std::max(p.floor_thickness, 2.0 * s.resolution);
+  return p;
+}
+
+std::uint8_t inflationCost(double distance, const CostmapParams& p) {
+  if (distance <= 0.0) return kLethalObstacle;
+  if (distance <= p.inscribed_radius) return kInscribedInflatedObstacle;
+  if (distance > p.inflation_radius) return kFreeSpace;
+  const double factor = std::exp(-p.cost_scaling * (distance - p.inscribed_radius));
+  return static_cast<std::uint8_t>((kInscribedInflatedObstacle - 1) * factor);
+}
+
+CostmapBuilder::CostmapBuilder(const core::Aabb& area, double ground_height,
+                               const CostmapParams& params)
+    : params_(params), ground_height_(ground_height) {
+  const double res = params.resolution;
+  if (!(res > 0.0)) throw std::invalid_argument("CostmapBuilder: resolution must be > 0");
+  // Cells coincide with voxel columns: the origin is a multiple of the resolution.
+  const core::Vec2 origin(std::floor(area.min.x() / res) * res,
+                          std::floor(area.min.y() / res) * res);
+  const int nx = static_cast<int>(std::ceil((area.max.x() - origin.x()) / res - 1e-9));
+  const int ny = static_cast<int>(std::ceil((area.max.y() - origin.y()) / res - 1e-9));
+  costmap_ = Costmap2D(std::max(nx, 1), std::max(ny, 1), res, origin, kNoInformation);
+  z_min_ = area.min.z() - res;
+  z_max_ = area.max.z() + res;
+  raw_.assign(costmap_.cellCount(), kRawUnknown);
+  lethal_.assign(costmap_.cellCount(), 0);
+  distance_.assign(costmap_.cellCount(), edt::kInf);
+}
+
+CostmapBuilder::Window CostmapBuilder::clampWindow(int x0, int y0, int x1, int y1) const {
+  return {std::max(x0, 0), std::max(y0, 0), std::min(x1, costmap_.sizeX() - 1),
+          std::min(y1, costmap_.sizeY() - 1)};
+}
+
+CostmapBuilder::Window CostmapBuilder::windowOf(const core::Aabb& box, double pad) const {
+  const double res = costmap_.resolution();
+  const core::Vec2& o = costmap_.origin();
+  return clampWindow(static_cast<int>(std::floor((box.min.x() - pad - o.x()) / res)),
+                     static_cast<int>(std::floor((box.min.y() - pad - o.y()) / res)),
+                     static_cast<int>(std::floor((box.max.x() + pad - o.x()) / res)),
+                     static_cast<int>(std::floor((box.max.y() + pad - o.y()) / res)));
+}
+
+void CostmapBuilder::project(const OccupancyMap& map, const Window& w) {
+  if (w.x0 > w.x1 || w.y0 > w.y1) return;
+  const double res = costmap_.resolution();
+  const core::Vec2& o = costmap_.origin();
+  const int wx = w.x1 - w.x0 + 1, wy = w.y1 - w.y0 + 1;
+  const auto& tree = map.tree();
+  // Occupied leaves over the window -> (cell, z span), bucketed per cell (counting sort).
+  std::vector<std::pair<int, Span>> spans;
+  const octomap::point3d lo(float(o.x() + w.x0 * res + 1e-4), float(o.y() + w.y0 * res + 1e-4),
+                            float(z_min_));
+  const octomap::point3d hi(float(o.x() + (w.x1 + 1) * res - 1e-4),
+                            float(o.y() + (w.y1 + 1) * res - 1e-4), float(z_max_));
+  for (auto it = tree.begin_leafs_bbx(lo, hi), end = tree.end_leafs_bbx(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    const double s = it.getSize(), h = 0.5 * s;
+    const double cx = it.getX(), cy = it.getY(), cz = it.getZ();
+    // Cells whose centres lie in [c - h, c + h).
+    const int i0 = std::max(w.x0, int(std::ceil((cx - h - o.x()) / res - 0.5 - 1e-6)));
+    const int i1 = std::min(w.x1, int(std::ceil((cx + h - o.x()) / res - 0.5 - 1e-6)) - 1);
+    const int j0 = std::max(w.y0, int(std::ceil((cy - h - o.y()) / res - 0.5 - 1e-6)));
+    const int j1 = std::min(w.y1, int(std::ceil((cy + h - o.y()) / res - 0.5 - 1e-6)) - 1);
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i) {
+        spans.push_back({(j - w.y0) * wx + (i - w.x0), {float(cz - h), float(cz + h)}});
+      }
+    }
+  }
+  std::vector<int> start(static_cast<std::size_t>(wx) * wy + 1, 0);
+  for (const auto& e : spans)
+    ++start[e.first + 1];
+  for (std::size_t i = 1; i < start.size(); ++i)
+    start[i] += start[i - 1];
+  std::vector<Span> sorted(spans.size());
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (const auto& e : spans)
+      sorted[fill[e.first]++] = e.second;
+  }
+  const float floor_t = float(params_.floor_thickness + 1e-4);
+  const float eps = 1e-4f;
+  for (int j = w.y0; j <= w.y1; ++j) {
+    for (int i = w.x0; i <= w.x1; ++i) {
+      const int local = (j - w.y0) * wx + (i - w.x0);
+      const std::size_t idx = costmap_.index(i, j);
+      Span* b = sorted.data() + start[local];
+      Span* e = sorted.data() + start[local + 1];
+      if (b == e) {
+        raw_[idx] = map.unknownIsFree() ? kRawFree : kRawUnknown;
+        costmap_.setElevation(i, j, map.unknownIsFree() ? float(ground_height_) : kNaN);
+        continue;
+      }
+      std::sort(b, e, [](const Span& a, const Span& c) { return a.z0 < c.z0; });
+      // Lowest run.
+      float r0 = b->z0, r1 = b->z1;
+      Span* p = b + 1;
+      while (p != e && p->z0 <= r1 + eps)
+        r1 = std::max(r1, (p++)->z1);
+      if (r1 - r0 > floor_t) {  // an obstacle or a platform side standing here
+        raw_[idx] = kRawLethal;
+        const bool on_ground = r0 <= float(ground_height_ + params_.floor_thickness);
+        costmap_.setElevation(i, j, on_ground ? float(ground_height_) : r0);
+        continue;
+      }
+      costmap_.setElevation(i, j, r1);
+      const float band_lo = r1 + float(params_.band_min), band_hi = r1 + float(params_.band_max);
+      bool hit = false;
+      for (; p != e && !hit; ++p)
+        hit = p->z1 > band_lo + eps && p->z0 < band_hi - eps;
+      raw_[idx] = hit ? kRawLethal : kRawFree;
+    }
+  }
+}
+
+void CostmapBuilder::applySteps(const Window& w) {
+  const float max_step = float(params_.max_step);
+  for (int j = w.y0; j <= w.y1; ++j) {
+    for (int i = w.x0; i <= w.x1; ++i) {
+      const std::size_t idx = costmap_.index(i, j);
+      bool lethal = raw_[idx] == kRawLethal;
+      if (!lethal && raw_[idx] == kRawFree) {
+        const float z = costmap_.elevation(i, j);
+        const int nb[4][2] = {{i - 1, j}, {i + 1, j}, {i, j - 1}, {i, j + 1}};
+        for (const auto& n : nb) {
+          if (!costmap_.inBounds(n[0], n[1])) continue;
+          const std::size_t k = costmap_.index(n[0], n[1]);
+          if (raw_[k] != kRawFree) continue;
+          if (std::abs(costmap_.elevation(n[0], n[1]) - z) > max_step) lethal = true;
+        }
+      }
+      lethal_[idx] = lethal ? 1 : 0;
+    }
+  }
+}
+
+void CostmapBuilder::inflate(const Window& write) {
+  if (write.x0 > write.x1 || write.y0 > write.y1) return;
+  const double res = costmap_.resolution();
+  const int pad = static_cast<int>(std::ceil(params_.inflation_radius / res)) + 1;
+  const Window src = clampWindow(write.x0 - pad, write.y0 - pad, write.x1 + pad, write.y1 + pad);
+  const int wx = src.x1 - src.x0 + 1, wy = src.y1 - src.y0 + 1;
+  std::vector<float> d2(static_cast<std::size_t>(wx) * wy);
+  for (int j = 0; j < wy; ++j) {
+    for (int i = 0; i < wx; ++i) {
+      d2[std::size_t(j) * wx + i] =
+          lethal_[costmap_.index(src.x0 + i, src.y0 + j)] ? 0.0f : edt::kInf;
+    }
+  }
+  edt::Scratch scratch(static_cast<std::size_t>(std::max(wx, wy)));
+  for (int j = 0; j < wy; ++j)
+    edt::pass1d(d2.data() + std::size_t(j) * wx, wx, 1, scratch);
+  for (int i = 0; i < wx; ++i)
+    edt::pass1d(d2.data() + i, wy, wx, scratch);
+  for (int j = write.y0; j <= write.y1; ++j) {
+    for (int i = write.x0; i <= write.x1; ++i) {
+      const float v = d2[std::size_t(j - src.y0) * wx + (i - src.x0)];
+      const double d = v == edt::kInf ? edt::kInf : std::sqrt(double(v)) * res;
+      const std::size_t idx = costmap_.index(i, j);
+      distance_[idx] = float(d);
+      costmap_.data()[idx] = raw_[idx] == kRawUnknown ? kNoInformation : inflationCost(d, params_);
+    }
+  }
+}
+
+void CostmapBuilder::build(const OccupancyMap& map) {
+  const Window all{0, 0, costmap_.sizeX() - 1, costmap_.sizeY() - 1};
+  project(map, all);
+  applySteps(all);
+  inflate(all);
+}
+
+void CostmapBuilder::update(const OccupancyMap& map, const core::Aabb& touched) {
+  const double res = costmap_.resolution();
+  const Window p = windowOf(touched, res);
+  if (p.x0 > p.x1 || p.y0 > p.y1) return;
+  project(map, p);
+  const Window s = clampWindow(p.x0 - 1, p.y0 - 1, p.x1 + 1, p.y1 + 1);
+  applySteps(s);
+  const int pad = static_cast<int>(std::ceil(params_.inflation_radius / res)) + 1;
+  inflate(clampWindow(s.x0 - pad, s.y0 - pad, s.x1 + pad, s.y1 + pad));
+}
+
+std::size_t CostmapBuilder::lethalCells() const {
+  return static_cast<std::size_t>(std::count(lethal_.begin(), lethal_.end(), 1));
+}
+
+Costmap2D buildCostmap(const OccupancyMap& map, const core::Aabb& area, double ground_height,
+                       const CostmapParams& params) {
+  CostmapBuilder b(area, ground_height, params);
+  b.build(map);
+  return b.costmap();
+}
+
+core::Aabb touchedRegion(const PointCloud& points, const core::Vec3& sensor_origin) {
+  core::Aabb box{sensor_origin, sensor_origin};
+  for (const auto& p : points) {
+    box.min = box.min.cwiseMin(p.cast<double>());
+    box.max = box.max.cwiseMax(p.cast<double>());
+  }
+  return box;
+}
+
+}  // namespace morphnav::mapping

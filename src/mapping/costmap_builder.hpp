@@ -1,0 +1,89 @@
+#pragma once
+// The 2.5D costmap of the paper's ground navigation: occupied voxels of the 3D map whose height
+// above the local ground lies in a band are projected onto the driving plane and inflated with
+// costmap_2d semantics from the UGV footprint.
+//
+// Per column of cells the occupied voxels form runs. The local ground (the cell's elevation)
+// is the top of the lowest *thin* run (at most floor_thickness thick: the ground layer, a
+// platform top seen from above). A thick run from below the ground up (an obstacle, a
+// platform's side) makes the cell lethal. A cell is also lethal when a voxel lies in
+// (elevation + band_min, elevation + band_max], or when a 4-neighbour's elevation differs by
+// more than max_step (a drop-off edge or the foot of a wall). Cells without any run are unknown
+// (255), or free at the world ground height when the map says unknown space is free.
+
+#include <cstdint>
+#include <vector>
+
+#include "core/geometry.hpp"
+#include "mapping/costmap_2d.hpp"
+#include "mapping/occupancy_map.hpp"
+#include "robot/robot_profile.hpp"
+#include "world/scenario.hpp"
+
+namespace morphnav::mapping {
+
+struct CostmapParams {
+  double resolution = 0.05;
+  double band_min = 0.05;         ///< m above the local ground
+  double band_max = 0.45;         ///< m above the local ground (UGV height + margin)
+  double floor_thickness = 0.10;  ///< thickest run that still counts as a floor, m
+  double max_step = 0.06;         ///< largest elevation change the wheels drive over, m
+  double inscribed_radius = 0.175;
+  double inflation_radius = 0.55;
+  double cost_scaling = 3.0;  ///< k in 252 exp(-k (d - inscribed_radius))
+
+  /// UGV footprint of the profile and the scenario's mapping block.
+  static CostmapParams fromProfile(const robot::RobotProfile& profile,
+                                   const world::MapSettings& settings = {});
+};
+
+/// costmap_2d's inflation cost of a cell whose centre is `distance` m from the nearest lethal
+/// cell centre: 254 at 0, 253 within the inscribed radius, 252 exp(-k (d - r_in)) out to the
+/// inflation radius (rounded down, as costmap_2d's unsigned char cast), 0 beyond.
+std::uint8_t inflationCost(double distance, const CostmapParams& params);
+
+class CostmapBuilder {
+ public:
+  /// The costmap covers the x-y extent of `area` (outer cells may reach past it).
+  CostmapBuilder(const core::Aabb& area, double ground_height, const CostmapParams& params);
+
+  /// Full projection + inflation.
+  void build(const OccupancyMap& map);
+  /// Recomputes only what a change of the map inside `touched` can affect: projection of the
+  /// cells under it (plus one ring for the step rule) and the inflation within the inflation
+  /// radius around them. Equals build() on the same map.
+  void update(const OccupancyMap& map, const core::Aabb& touched);
+
+  const Costmap2D& costmap() const { return costmap_; }
+  const CostmapParams& params() const { return params_; }
+  /// Distance (m) from each cell centre to the nearest lethal cell centre (inf: none known).
+  const std::vector<float>& obstacleDistance() const { return distance_; }
+  std::size_t lethalCells() const;
+
+ private:
+  struct Window {
+    int x0, y0, x1, y1;  // inclusive cell range
+  };
+  Window clampWindow(int x0, int y0, int x1, int y1) const;
+  Window windowOf(const core::Aabb& box, double pad) const;
+  void project(const OccupancyMap& map, const Window& w);
+  void applySteps(const Window& w);
+  void inflate(const Window& write);
+
+  CostmapParams params_;
+  double ground_height_;
+  double z_min_, z_max_;
+  Costmap2D costmap_;
+  std::vector<std::uint8_t> raw_;  // per cell: 0 free, 1 lethal, 2 unknown (before steps)
+  std::vector<std::uint8_t> lethal_;
+  std::vector<float> distance_;
+};
+
+/// One-shot: build the costmap of `map` over `area`.
+Costmap2D buildCostmap(const OccupancyMap& map, const core::Aabb& area, double ground_height,
+                       const CostmapParams& params);
+
+/// Axis-aligned bounds of a cloud and its sensor origin: what an insertion may have touched.
+core::Aabb touchedRegion(const PointCloud& points, const core::Vec3& sensor_origin);
+
+}  // namespace morphnav::mapping
