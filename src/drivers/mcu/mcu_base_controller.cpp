@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -44,6 +45,12 @@ std::string configName(Configuration c) {
   return m ? std::string(robot::configurationName(*m)) : "unknown";
 }
 
+std::string seconds(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g s", s);
+  return buf;
+}
+
 void require(bool ok, const char* what) {
   if (!ok) throw std::invalid_argument(std::string("McuLinkConfig: ") + what);
 }
@@ -73,6 +80,10 @@ McuBaseController::McuBaseController(ByteStream& stream, const core::Clock& cloc
                                      const McuLinkConfig& config)
     : stream_(stream), clock_(clock), config_(config) {
   config_.validate();
+  link_timeout_ns_ = core::secondsToNs(config_.link_timeout_s);
+  heartbeat_ns_ = core::secondsToNs(config_.heartbeat_period_s);
+  ack_timeout_ns_ = core::secondsToNs(config_.morph_ack_timeout_s);
+  morph_timeout_ns_ = core::secondsToNs(config_.morph_timeout_s);
   status_.fault_bits = kFaultLinkLost;
 }
 
@@ -80,10 +91,10 @@ void McuBaseController::update() {
   flush();
   readStream();
   runTimers();
-  const double now = clock_.now();
-  if (now - last_heartbeat_s_ >= config_.heartbeat_period_s) {
-    last_heartbeat_s_ = now;
-    send(HeartbeatMsg{static_cast<std::uint32_t>(clock_.nowNs() / 1'000'000)});
+  const std::int64_t now = clock_.nowNs();
+  if (!last_heartbeat_ns_ || now - *last_heartbeat_ns_ >= heartbeat_ns_) {
+    last_heartbeat_ns_ = now;
+    send(HeartbeatMsg{static_cast<std::uint32_t>(now / 1'000'000)});
   }
 }
 
@@ -135,7 +146,6 @@ void McuBaseController::handle(const Packet& p) {
 }
 
 void McuBaseController::onStatus(const StatusMsg& s) {
-  const double now = clock_.now();
   ++stats_.status_rx;
   stats_.mcu_rx_errors = s.rx_errors;
   // Odometry from encoder deltas over the MCU's own time base. A first status, or MCU time going
@@ -169,8 +179,8 @@ void McuBaseController::onStatus(const StatusMsg& s) {
     status_.odometry.linear = status_.odometry.angular = 0.0;
   }
   last_status_ = s;
-  last_status_rx_s_ = now;
-  status_.last_status_s = now;
+  last_status_rx_ns_ = clock_.nowNs();
+  status_.last_status_s = clock_.now();
   status_.connected = true;
   for (int j = 0; j < kJoints; ++j)
     status_.joints[j] = s.joint_angle[j] * kJointAngleScale;
@@ -192,7 +202,7 @@ void McuBaseController::onAck(const MorphAckMsg& m) {
     case MorphResult::kAccepted:
       if (!morph_->acked) {
         morph_->acked = true;
-        morph_->acked_s = clock_.now();
+        morph_->acked_ns = clock_.nowNs();
       }
       return;
     case MorphResult::kBusy:
@@ -219,27 +229,27 @@ void McuBaseController::onDone(const MorphDoneMsg& m) {
 }
 
 void McuBaseController::runTimers() {
-  const double now = clock_.now();
-  if (status_.connected && now - last_status_rx_s_ >= config_.link_timeout_s) {
+  const std::int64_t now = clock_.nowNs();
+  if (status_.connected && now - last_status_rx_ns_ >= link_timeout_ns_) {
     status_.connected = false;
     status_.fault_bits |= kFaultLinkLost;
     ++stats_.link_losses;
   }
   if (!morph_) return;
-  if (!morph_->acked && now - morph_->sent_s >= config_.morph_ack_timeout_s) {
+  if (!morph_->acked && now - morph_->sent_ns >= ack_timeout_ns_) {
     if (morph_->retries_left > 0) {
       --morph_->retries_left;
-      morph_->sent_s = now;
+      morph_->sent_ns = now;
       send(MorphCommandMsg{morph_->id, morph_->target});
     } else {
       finishMorph(robot::CommandState::kTimedOut, "no acknowledgement from the MCU after " +
                                                       std::to_string(config_.morph_retries + 1) +
                                                       " attempts");
     }
-  } else if (morph_->acked && now - morph_->acked_s >= config_.morph_timeout_s) {
+  } else if (morph_->acked && now - morph_->acked_ns >= morph_timeout_ns_) {
     finishMorph(robot::CommandState::kTimedOut, "no completion report within " +
-                                                    std::to_string(config_.morph_timeout_s) +
-                                                    " s of the acknowledgement");
+                                                    seconds(config_.morph_timeout_s) +
+                                                    " of the acknowledgement");
   }
 }
 
@@ -269,7 +279,7 @@ robot::CommandTicket McuBaseController::morphTo(robot::LocomotionMode target) {
   p.id = next_morph_id_++;
   if (next_morph_id_ == 0) next_morph_id_ = 1;  // 0 is what a fresh MCU reports
   p.target = toWire(target);
-  p.sent_s = clock_.now();
+  p.sent_ns = clock_.nowNs();
   p.retries_left = config_.morph_retries;
   morph_ = p;
   setTicket(ticket, robot::CommandState::kPending, "waiting for acknowledgement");

@@ -75,8 +75,8 @@ class McuBaseController final : public robot::BaseController {
     std::uint8_t id = 0;
     Configuration target = Configuration::kUnknown;
     bool acked = false;
-    double sent_s = 0.0;
-    double acked_s = 0.0;
+    std::int64_t sent_ns = 0;
+    std::int64_t acked_ns = 0;
     int retries_left = 0;
   };
 
@@ -102,8 +102,10 @@ class McuBaseController final : public robot::BaseController {
   McuLinkStats stats_;
   robot::BaseStatus status_;
   std::optional<StatusMsg> last_status_;
-  double last_status_rx_s_ = -1.0;
-  double last_heartbeat_s_ = -1e9;
+  // Integer nanoseconds, so that timeouts expire on exactly the step they should.
+  std::int64_t link_timeout_ns_ = 0, heartbeat_ns_ = 0, ack_timeout_ns_ = 0, morph_timeout_ns_ = 0;
+  std::int64_t last_status_rx_ns_ = 0;
+  std::optional<std::int64_t> last_heartbeat_ns_;
 
   std::optional<PendingMorph> morph_;
   std::uint8_t next_morph_id_ = 1;
