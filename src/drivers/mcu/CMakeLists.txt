@@ -42,3 +42,30 @@ morphnav_mcu_link_check(mcu_firmware_no_alloc_check)
 morphnav_add_library(mcu
   SOURCES mcu_base_controller.cpp
   DEPS morphnav::mcu_firmware morphnav::robot morphnav::core)
+
+# With an ARM cross compiler installed (Debian: gcc-arm-none-eabi), also build the firmware for
+# the Arduino Due's SAM3X8E (Cortex-M3) freestanding, so the portable subset stays portable.
+find_program(MORPHNAV_ARM_GXX arm-none-eabi-g++)
+if(MORPHNAV_ARM_GXX)
+  set(arm_flags -std=c++20 -mcpu=cortex-m3 -mthumb -Os -ffreestanding -fno-exceptions -fno-rtti
+      -fno-threadsafe-statics -Wall -Wextra -Wpedantic -Werror -I${PROJECT_SOURCE_DIR}/src)
+  set(arm_objects "")
+  foreach(src cobs crc16 frame mcu_core messages no_alloc_check)
+    set(obj ${CMAKE_CURRENT_BINARY_DIR}/cortex_m3/${src}.o)
+    add_custom_command(OUTPUT ${obj}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/cortex_m3
+      COMMAND ${MORPHNAV_ARM_GXX} ${arm_flags} -c ${CMAKE_CURRENT_SOURCE_DIR}/firmware/${src}.cpp -o ${obj}
+      DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/firmware/${src}.cpp
+      IMPLICIT_DEPENDS CXX ${CMAKE_CURRENT_SOURCE_DIR}/firmware/${src}.cpp
+      COMMENT "Cortex-M3: ${src}.cpp" VERBATIM)
+    list(APPEND arm_objects ${obj})
+  endforeach()
+  set(elf ${CMAKE_CURRENT_BINARY_DIR}/cortex_m3/mcu_firmware.elf)
+  add_custom_command(OUTPUT ${elf}
+    COMMAND ${MORPHNAV_ARM_GXX} -mcpu=cortex-m3 -mthumb -nostdlib -nostartfiles -static
+            ${arm_objects} -o ${elf}
+    DEPENDS ${arm_objects} COMMENT "Cortex-M3: linking the firmware freestanding" VERBATIM)
+  add_custom_target(mcu_firmware_cortex_m3 ALL DEPENDS ${elf})
+else()
+  message(STATUS "arm-none-eabi-g++ not found: skipping the Cortex-M3 firmware build check")
+endif()

@@ -1,6 +1,7 @@
 #include "drivers/transport/serial_port.hpp"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -92,7 +93,14 @@ std::size_t SerialPort::read(std::span<std::uint8_t> buffer) {
     const ssize_t n = ::read(fd_, buffer.data(), buffer.size());
     if (n > 0) return static_cast<std::size_t>(n);
     if (n < 0 && errno == EINTR) continue;
-    if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK) fail("read", errno);  // e.g. EIO: hang-up
+    if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK) {
+      fail("read", errno);  // e.g. EIO: the device went away
+      return 0;
+    }
+    // With VMIN = VTIME = 0 a tty returns 0 both for "no data" and after a hang-up: ask poll().
+    pollfd p{fd_, POLLIN, 0};
+    if (::poll(&p, 1, 0) > 0 && (p.revents & (POLLHUP | POLLERR | POLLNVAL)))
+      if (error_.empty()) error_ = "read: hang-up (the other end closed the line)";
     return 0;
   }
 }
