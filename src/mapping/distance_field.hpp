@@ -1,0 +1,58 @@
+#pragma once
+// Euclidean signed-free distance field (ESDF) for 3D clearance queries and swept-sphere segment
+// checks (MM-PRM air edges, flight). A dense grid over the map bounds, built with the exact
+// separable EDT of Felzenszwalb & Huttenlocher (three 1D passes).
+//
+// Why our own rather than Debian's dynamicEDT3D: on the same OctoMap at 0.05 m the dense EDT
+// builds several times faster and answers queries with one array read (see
+// src/mapping/README.md and bench/mapping for the measured figures); dynamicEDT3D's strength,
+// incremental updates, matters less here because a rebuild of a 10 x 10 x 4 m arena is ~0.1 s.
+
+#include <vector>
+
+#include "core/geometry.hpp"
+#include "mapping/occupancy_map.hpp"
+#include "world/world.hpp"
+
+namespace morphnav::mapping {
+
+class DistanceField {
+ public:
+  DistanceField() = default;
+  /// Occupied voxels of `map` inside `bounds` plus one voxel of padding (voxel-aligned grid of
+  /// the map's resolution).
+  /// Unknown voxels count as free when map.unknownIsFree(), else as occupied when
+  /// `unknown_is_occupied` (safe flight through unexplored space is not assumed).
+  static DistanceField fromMap(const OccupancyMap& map, const core::Aabb& bounds,
+                               bool unknown_is_occupied = false);
+
+  double resolution() const { return resolution_; }
+  const core::Aabb& bounds() const { return bounds_; }
+  int sizeX() const { return nx_; }
+  int sizeY() const { return ny_; }
+  int sizeZ() const { return nz_; }
+
+  /// Lower bound of the distance from p to the occupied voxel volume (0 inside or touching;
+  /// 0 outside the bounds, which are treated as walls). Conservative by at most sqrt(3)*res.
+  /// Infinite when nothing is occupied.
+  double distance(const core::Vec3& p) const;
+  /// Distance between p's voxel centre and the nearest occupied voxel centre (the raw EDT).
+  double voxelDistance(const core::Vec3& p) const;
+  /// True when a sphere of `radius` swept from a to b stays clear of every occupied voxel
+  /// (sphere tracing on distance(); steps of at least res/4).
+  bool segmentClear(const core::Vec3& a, const core::Vec3& b, double radius) const;
+
+ private:
+  bool cellOf(const core::Vec3& p, int& i, int& j, int& k) const;
+  std::size_t index(int i, int j, int k) const {
+    return (static_cast<std::size_t>(k) * ny_ + j) * nx_ + i;
+  }
+
+  double resolution_ = 0.05;
+  core::Aabb bounds_;
+  core::Vec3 origin_ = core::Vec3::Zero();  // corner of voxel (0, 0, 0)
+  int nx_ = 0, ny_ = 0, nz_ = 0;
+  std::vector<float> dist_;  // metres, voxel centre to nearest occupied voxel centre
+};
+
+}  // namespace morphnav::mapping
