@@ -46,12 +46,15 @@ AirVehicle::AirVehicle(const robot::RobotProfile& profile, const AirSimParams& p
       params_(params),
       latency_ns_(core::secondsToNs(params.command_latency_s)),
       delay_steps_(static_cast<std::size_t>(std::llround(params.feedback_delay_s / step_s))),
+      vel_delay_steps_(static_cast<std::size_t>(std::llround(params.velocity_delay_s / step_s))),
       rng_(makeRng(seed, RngStream::kWind)) {}
 
 void AirVehicle::reset(const Vec3& position, double yaw) {
   phase_ = FlightPhase::kDisarmed;
   p_ = position;
   v_ = a_rotor_ = a_cmd_ = vel_integral_ = Vec3::Zero();
+  ref_p_ = position;
+  ref_v_ = ref_a_ = Vec3::Zero();
   on_surface_ = true;
   touch_time_ = 0.0;
   yaw_ = target_yaw_ = yaw;
@@ -119,11 +122,13 @@ void AirVehicle::apply(const Command& c, double surface_z) {
       target_ = Vec3(p_.x(), p_.y(), surface_z + c.altitude);
       target_yaw_ = yaw_;
       has_target_ = true;
+      ref_p_ = p_;
+      ref_v_ = ref_a_ = Vec3::Zero();
       return;
     case CmdKind::kLand:
       if (landed()) return;
       phase_ = FlightPhase::kLanding;
-      target_ = p_;
+      target_ = ref_p_;  // hold the horizontal reference, descend
       return;
     case CmdKind::kTarget:
       // ArduCopter ignores guided targets until airborne; a target ends the take-off climb.
@@ -145,37 +150,58 @@ Vec3 AirVehicle::wind(double dt) {
   return params_.wind_mean_mps + gust_;
 }
 
+void AirVehicle::shapeReference(double dt, double surface_z) {
+  // AC_PosControl input shaping: a kinematic reference moves towards the target within the
+  // speed, acceleration and jerk limits; it is exact (no delay), the feedback below is not.
+  const auto& lim = profile_.air;
+  Vec3 v_des;
+  const Eigen::Vector2d e_xy = (target_ - ref_p_).head<2>();
+  const double d = e_xy.norm();
+  v_des.head<2>() =
+      d > 1e-12 ? Eigen::Vector2d(
+                      e_xy / d *
+                      std::min(lim.max_speed, sqrtController(d, params_.pos_p_xy, lim.max_accel)))
+                : Eigen::Vector2d::Zero();
+  if (phase_ == FlightPhase::kLanding) {
+    const double height = ref_p_.z() - surface_z;
+    v_des.z() = -(height > params_.land_slow_height_m ? lim.descent_rate : params_.land_speed_mps);
+  } else {
+    v_des.z() =
+        std::clamp(sqrtController(target_.z() - ref_p_.z(), params_.pos_p_z, params_.max_accel_z),
+                   -lim.descent_rate, lim.climb_rate);
+  }
+  Vec3 a_des = params_.vel_p_xy * (v_des - ref_v_);
+  a_des.head<2>() = limitNorm(a_des.head<2>(), lim.max_accel);
+  a_des.z() = std::clamp(a_des.z(), -params_.max_accel_z, params_.max_accel_z);
+  const Vec3 da = a_des - ref_a_;
+  const double max_da = params_.max_jerk * dt;
+  ref_a_ += da.norm() > max_da ? Vec3(da * (max_da / da.norm())) : da;
+  ref_v_ += ref_a_ * dt;
+  ref_p_ += ref_v_ * dt;
+}
+
 void AirVehicle::control(double dt, double surface_z, const Estimate& est) {
   const auto& lim = profile_.air;
   const double g = profile_.gravity;
-  // Velocity demand. Landing descends at a rate, holding the position where LAND began.
-  Eigen::Vector2d e_xy = (target_ - est.p).head<2>();
-  Eigen::Vector2d v_xy =
-      limitNorm(e_xy.normalized() * sqrtController(e_xy.norm(), params_.pos_p_xy, lim.max_accel),
-                lim.max_speed);
-  if (e_xy.norm() < 1e-12) v_xy.setZero();
-  double v_z;
-  if (phase_ == FlightPhase::kLanding) {
-    const double height = est.p.z() - surface_z;
-    v_z = -(height > params_.land_slow_height_m ? lim.descent_rate : params_.land_speed_mps);
-  } else {
-    v_z = std::clamp(sqrtController(target_.z() - est.p.z(), params_.pos_p_z, params_.max_accel_z),
-                     -lim.descent_rate, lim.climb_rate);
-  }
-  // PI velocity loop -> acceleration demand within the accel and lean limits.
-  const Eigen::Vector2d ev = v_xy - est.v.head<2>();
-  const double a_xy_max = std::min(lim.max_accel, g * std::tan(params_.max_lean_rad));
-  Eigen::Vector2d integ = vel_integral_.head<2>() + params_.vel_i_xy * ev * dt;
-  integ = limitNorm(integ, 0.5 * a_xy_max);
-  vel_integral_.head<2>() = integ;
-  const Eigen::Vector2d a_xy = limitNorm(params_.vel_p_xy * ev + integ, a_xy_max);
+  shapeReference(dt, surface_z);
+  // Position P + velocity PI around the reference, with its velocity/acceleration feed-forward,
+  // acting on the delayed estimate.
+  Vec3 v_dem = ref_v_ + Vec3(params_.pos_p_xy * (ref_p_.x() - est.p.x()),
+                             params_.pos_p_xy * (ref_p_.y() - est.p.y()),
+                             params_.pos_p_z * (ref_p_.z() - est.p.z()));
+  v_dem.head<2>() = limitNorm(v_dem.head<2>(), lim.max_speed);  // as AC_PosControl
+  if (phase_ != FlightPhase::kLanding)
+    v_dem.z() = std::clamp(v_dem.z(), -lim.descent_rate, lim.climb_rate);
+  const Vec3 ev = v_dem - est.v;
+  const double a_xy_max = std::min(2.0 * lim.max_accel, g * std::tan(params_.max_lean_rad));
+  Eigen::Vector2d integ = vel_integral_.head<2>() + params_.vel_i_xy * ev.head<2>() * dt;
+  vel_integral_.head<2>() = limitNorm(integ, 0.25 * a_xy_max);
+  const Eigen::Vector2d a_xy = limitNorm(
+      ref_a_.head<2>() + params_.vel_p_xy * ev.head<2>() + vel_integral_.head<2>(), a_xy_max);
   const double a_z =
-      std::clamp(params_.vel_p_z * (v_z - est.v.z()), -params_.max_accel_z, params_.max_accel_z);
-  const Vec3 a_des(a_xy.x(), a_xy.y(), a_z);
-  // Jerk limit on the demand, then the first-order attitude (xy) and thrust (z) response.
-  const Vec3 da = a_des - a_cmd_;
-  const double max_da = params_.max_jerk * dt;
-  a_cmd_ += da.norm() > max_da ? Vec3(da * (max_da / da.norm())) : da;
+      std::clamp(ref_a_.z() + params_.vel_p_z * ev.z(), -params_.max_accel_z, params_.max_accel_z);
+  a_cmd_ = Vec3(a_xy.x(), a_xy.y(), a_z);
+  // First-order attitude (xy) and thrust (z) response.
   const double kxy = 1.0 - std::exp(-dt / params_.attitude_time_constant_s);
   const double kz = 1.0 - std::exp(-dt / params_.thrust_time_constant_s);
   a_rotor_.x() += kxy * (a_cmd_.x() - a_rotor_.x());
@@ -200,7 +226,9 @@ void AirVehicle::step(double dt, double surface_z) {
   history_.push_back({p_, v_, yaw_});
   while (history_.size() > delay_steps_ + 1)
     history_.pop_front();
-  const Estimate est = history_.front();
+  // Position and yaw come from the late vision pose; velocity from the IMU-propagated EKF.
+  Estimate est = history_.front();
+  est.v = history_[history_.size() - 1 - std::min(vel_delay_steps_, history_.size() - 1)].v;
 
   const double g = profile_.gravity;
   const bool powered = phase_ == FlightPhase::kTakingOff || phase_ == FlightPhase::kFlying ||
@@ -234,7 +262,8 @@ void AirVehicle::step(double dt, double surface_z) {
 void AirVehicle::contact(double dt, double surface_z) {
   const bool touching = p_.z() <= surface_z + 1e-4;
   if (!touching) {
-    if (on_surface_) events_.push_back({AirEvent::Type::kTookOff, v_.z()});
+    if (on_surface_ && phase_ == FlightPhase::kTakingOff)
+      events_.push_back({AirEvent::Type::kTookOff, v_.z()});
     on_surface_ = false;
     touch_time_ = 0.0;
     if (phase_ == FlightPhase::kTakingOff && std::abs(target_.z() - p_.z()) < 0.1)
@@ -261,7 +290,8 @@ void AirVehicle::contact(double dt, double surface_z) {
     phase_ = was_landing ? FlightPhase::kDisarmed : FlightPhase::kArmedLanded;  // LAND disarms
     has_target_ = false;
     v_.setZero();
-    a_rotor_ = a_cmd_ = vel_integral_ = Vec3::Zero();
+    a_rotor_ = a_cmd_ = vel_integral_ = ref_v_ = ref_a_ = Vec3::Zero();
+    ref_p_ = p_;
     touch_time_ = 0.0;
   }
 }
@@ -270,6 +300,8 @@ void AirVehicle::blockAt(const Vec3& position) {
   p_ = position;
   v_.setZero();
   a_cmd_ = a_rotor_ = vel_integral_ = Vec3::Zero();
+  ref_p_ = position;  // the crash stops the reference too
+  ref_v_ = ref_a_ = Vec3::Zero();
 }
 
 }  // namespace morphnav::sim

@@ -81,6 +81,7 @@ class AirVehicle {
     double yaw;
   };
   void apply(const Command& c, double surface_z);
+  void shapeReference(double dt, double surface_z);
   void control(double dt, double surface_z, const Estimate& est);
   void contact(double dt, double surface_z);
   core::Vec3 wind(double dt);
@@ -89,11 +90,13 @@ class AirVehicle {
   const AirSimParams params_;
   const std::int64_t latency_ns_;
   const std::size_t delay_steps_;
+  const std::size_t vel_delay_steps_;
   std::int64_t now_ns_ = 0;
   FlightPhase phase_ = FlightPhase::kDisarmed;
   core::Vec3 p_ = core::Vec3::Zero(), v_ = core::Vec3::Zero();
   core::Vec3 a_rotor_ = core::Vec3::Zero();  // acceleration the rotors produce (excl. gravity)
-  core::Vec3 a_cmd_ = core::Vec3::Zero();    // jerk-limited demand
+  core::Vec3 a_cmd_ = core::Vec3::Zero();    // controller demand
+  core::Vec3 ref_p_ = core::Vec3::Zero(), ref_v_ = core::Vec3::Zero(), ref_a_ = core::Vec3::Zero();
   core::Vec3 vel_integral_ = core::Vec3::Zero();
   double yaw_ = 0.0, yaw_rate_ = 0.0, yaw_rate_cmd_ = 0.0;
   core::Vec3 target_ = core::Vec3::Zero();

@@ -37,6 +37,7 @@ void readGround(const ConfigNode& n, GroundSimParams& g) {
 void readAir(const ConfigNode& n, AirSimParams& a) {
   num(n, "command_latency_s", a.command_latency_s, Range::between(0.0, 5.0));
   num(n, "feedback_delay_s", a.feedback_delay_s, Range::between(0.0, 2.0));
+  num(n, "velocity_delay_s", a.velocity_delay_s, Range::between(0.0, 2.0));
   num(n, "pos_p_xy", a.pos_p_xy, Range::positive());
   num(n, "pos_p_z", a.pos_p_z, Range::positive());
   num(n, "vel_p_xy", a.vel_p_xy, Range::positive());

@@ -29,6 +29,7 @@ struct GroundSimParams {
 struct AirSimParams {
   double command_latency_s = 1.0;          ///< command-to-motion delay (the paper measured ~1 s)
   double feedback_delay_s = 0.3;           ///< age of the position/yaw estimate the controller uses
+  double velocity_delay_s = 0.1;           ///< age of the velocity estimate (IMU-propagated EKF)
   double pos_p_xy = 1.0;                   ///< ArduCopter PSC_POSXY_P
   double pos_p_z = 1.0;                    ///< PSC_POSZ_P
   double vel_p_xy = 2.0;                   ///< PSC_VELXY_P
