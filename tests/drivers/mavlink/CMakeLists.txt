@@ -6,3 +6,9 @@ morphnav_add_test(test_mavlink_codec
 morphnav_add_test(test_mavlink_udp
   SOURCES test_udp.cpp
   DEPS morphnav::transport)
+# Guided-mode client against the simulated ArduCopter over loopback UDP (also under ASan: it
+# runs the simulator).
+morphnav_add_test(test_mavlink_guided
+  SOURCES test_guided_sequence.cpp
+  DEPS morphnav::mavlink morphnav::sim_fc morphnav::sim
+  LABELS sanitize)
