@@ -60,6 +60,9 @@ if [ ${#missing[@]} -gt 0 ]; then
   $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
 fi
 
+# MAVLink interop test peer (node-mavlink, tests only): installed from the committed lock file.
+if [ ! -d tests/interop/node_modules ]; then (cd tests/interop && npm ci --no-audit --no-fund >&2); fi
+
 [ "$do_build" = 1 ] || exit 0
 
 generator=()

@@ -12,3 +12,8 @@ morphnav_add_test(test_mavlink_guided
   SOURCES test_guided_sequence.cpp
   DEPS morphnav::mavlink morphnav::sim_fc morphnav::sim
   LABELS sanitize)
+# Interop with node-mavlink 2.3.0 (tests/interop, installed by scripts/bootstrap.sh).
+morphnav_add_test(test_mavlink_interop
+  SOURCES test_interop.cpp
+  DEPS morphnav::mavlink nlohmann_json::nlohmann_json
+  LABELS interop)
