@@ -5,7 +5,7 @@ morphnav_add_test(test_mcu_codec
   DEPS morphnav::mcu_firmware
   LABELS sanitize)
 morphnav_add_test(test_mcu_link
-  SOURCES test_mcu_driver.cpp test_mcu_pty.cpp
+  SOURCES test_mcu_driver.cpp test_mcu_pty.cpp test_mcu_vehicle.cpp
   DEPS morphnav::mcu morphnav::sim_mcu morphnav::transport
   LABELS sanitize)
 
