@@ -90,6 +90,13 @@ void OccupancyMap::insertPointCloud(const PointCloud& points, const core::Vec3& 
                           options.discretize);
 }
 
+void OccupancyMap::insertOccupiedPoints(const PointCloud& points) {
+  const float occ = tree_->getClampingThresMaxLog();
+  for (const auto& p : points)
+    tree_->setNodeValue(octomap::point3d(p.x(), p.y(), p.z()), occ, true);
+  tree_->updateInnerOccupancy();
+}
+
 PointCloud depthFrameToPoints(const DepthFrame& frame) {
   const CameraIntrinsics& k = frame.intrinsics;
   if (frame.depth_m.size() != static_cast<std::size_t>(k.width) * k.height) {

@@ -64,6 +64,9 @@ class OccupancyMap {
   /// Points in the map frame, rays from `sensor_origin` (OctoMap insertPointCloud).
   void insertPointCloud(const PointCloud& points, const core::Vec3& sensor_origin,
                         const InsertOptions& options = {});
+  /// Marks the points' voxels occupied without ray casting (a recorded cloud with no sensor
+  /// origin, e.g. a scenario's point_cloud file).
+  void insertOccupiedPoints(const PointCloud& points);
   /// Back-projects the depth image (every pixel) and inserts it from the camera centre.
   /// Returns the number of points inserted.
   std::size_t insertDepthFrame(const DepthFrame& frame, const InsertOptions& options = {});
