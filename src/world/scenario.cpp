@@ -186,7 +186,15 @@ Scenario loadScenarioByNameOrPath(const std::string& name_or_path) {
   for (const auto& n : builtinScenarioNames()) {
     if (n == name_or_path && !std::filesystem::exists(name_or_path)) return loadBuiltinScenario(n);
   }
-  return loadScenario(std::filesystem::path(name_or_path));
+  const std::filesystem::path path(name_or_path);
+  if (!std::filesystem::exists(path)) {
+    std::string names;
+    for (const auto& n : builtinScenarioNames())
+      names += (names.empty() ? "" : ", ") + n;
+    throw core::ConfigError(name_or_path, "", 0,
+                            "no such file and not a builtin scenario (" + names + ")");
+  }
+  return loadScenario(path);
 }
 
 }  // namespace morphnav::world

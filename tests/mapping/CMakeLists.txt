@@ -6,3 +6,8 @@ morphnav_add_test(test_point_cloud_io
   SOURCES test_point_cloud_io.cpp
   DEPS morphnav::mapping
   LABELS sanitize)
+morphnav_add_test(test_cli_map
+  SOURCES test_cli_map.cpp
+  DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli_map PRIVATE MORPHNAV_EXE="$<TARGET_FILE:morphnav>")
+add_dependencies(test_cli_map morphnav)
