@@ -9,5 +9,5 @@ endforeach()
 
 morphnav_add_library(sim
   SOURCES air_vehicle.cpp battery_sim.cpp ground_vehicle.cpp imu_sim.cpp joints.cpp
-          rgbd_camera.cpp sim_events.cpp sim_params.cpp simulation.cpp texture.cpp vehicle.cpp
+          rgbd_camera.cpp scripted_mission.cpp sim_events.cpp sim_params.cpp simulation.cpp texture.cpp vehicle.cpp
   DEPS morphnav::core morphnav::robot morphnav::world Threads::Threads)

@@ -165,11 +165,10 @@ Vec3 Vehicle::collisionCenter() const {
   return pose_.position + Vec3(0, 0, margin + 0.5 * std::max(0.01, b.height - margin));
 }
 
-double Vehicle::stepPower(double dt) const {
+double Vehicle::stepPower(EnergyBucket booked) const {
   double p = params_.battery.avionics_power_w + joints_.powerW();
-  switch (bucket()) {
+  switch (booked) {
     case EnergyBucket::kGround: {
-      (void)dt;
       p += drivePowerW(profile_, ground_.wheelSpeeds(), ground_.wheelTwist().linear,
                        kin_.accel_world.dot(pose_.orientation * Vec3::UnitX()));
       break;
@@ -230,8 +229,10 @@ void Vehicle::step(std::int64_t now_ns, double dt, double surface_z) {
   if (dq.w() < 0.0) dq.coeffs() = -dq.coeffs();
   kin_.angular_velocity_body = 2.0 * dq.vec() / dt;
 
-  power_w_ = stepPower(dt);
-  battery_.draw(power_w_, dt, bucket());
+  // A step in which the morph ran (even if it finished) is transition energy.
+  const EnergyBucket booked = was_morphing ? EnergyBucket::kTransition : bucket();
+  power_w_ = stepPower(booked);
+  battery_.draw(power_w_, dt, booked);
   if (battery_.depleted() && !depleted_reported_) {
     depleted_reported_ = true;
     event(SimEventType::kBatteryDepleted);

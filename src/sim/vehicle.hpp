@@ -112,7 +112,7 @@ class Vehicle {
  private:
   bool inConfiguration(robot::LocomotionMode mode) const;
   void event(SimEventType type, std::string text = {});
-  double stepPower(double dt) const;
+  double stepPower(EnergyBucket booked) const;
 
   const robot::RobotProfile profile_;
   const SimParams params_;

@@ -7,10 +7,10 @@
 #include "sim/simulation.hpp"
 #include "world/world.hpp"
 
-namespace morphnav::sim::testing {
+namespace morphnav::sim::test_util {
 
 inline world::World flatWorld(std::vector<world::Solid> solids = {}) {
-  core::Aabb bounds{core::Vec3(-50, -50, -1), core::Vec3(50, 50, 10)};
+  core::Aabb bounds{core::Vec3(-50, -50, -1), core::Vec3(50, 50, 30)};
   return world::World(bounds, 0.0, std::move(solids));
 }
 
@@ -32,4 +32,4 @@ inline SimParams quietParams() {
   return p;
 }
 
-}  // namespace morphnav::sim::testing
+}  // namespace morphnav::sim::test_util

@@ -7,8 +7,8 @@
 
 using namespace morphnav;
 using namespace morphnav::sim;
-using sim::testing::flatWorld;
-using sim::testing::morphToAir;
+using sim::test_util::flatWorld;
+using sim::test_util::morphToAir;
 
 namespace {
 
@@ -42,8 +42,8 @@ TEST(Air, TakeoffWaitsForTheLatencyThenClimbs) {
   EXPECT_DOUBLE_EQ(f.sim.vehicle().pose().position.z(), 0.0);  // no motion during the latency
   f.sim.runFor(2.0);
   EXPECT_GT(f.sim.vehicle().pose().position.z(), 0.2);
-  EXPECT_TRUE(f.sim.runUntil(
-      [&] { return f.sim.vehicle().air().phase() == FlightPhase::kFlying; }, 20));
+  EXPECT_TRUE(
+      f.sim.runUntil([&] { return f.sim.vehicle().air().phase() == FlightPhase::kFlying; }, 20));
   EXPECT_FALSE(f.sim.failed());
 }
 
