@@ -12,9 +12,9 @@
 namespace morphnav::mapping {
 
 DistanceField DistanceField::fromMap(const OccupancyMap& map, const core::Aabb& bounds,
-                                     bool unknown_is_occupied) {
+                                     bool unknown_is_occupied, double resolution) {
   DistanceField f;
-  const double res = map.resolution();
+  const double res = resolution > 0.0 ? resolution : map.resolution();
   f.resolution_ = res;
   f.bounds_ = bounds;
   // One voxel of padding so that layers just outside the bounds (the ground layer below z_min)

@@ -3,10 +3,11 @@
 // checks (MM-PRM air edges, flight). A dense grid over the map bounds, built with the exact
 // separable EDT of Felzenszwalb & Huttenlocher (three 1D passes).
 //
-// Why our own rather than Debian's dynamicEDT3D: on the same OctoMap at 0.05 m the dense EDT
-// builds several times faster and answers queries with one array read (see
-// src/mapping/README.md and bench/mapping for the measured figures); dynamicEDT3D's strength,
-// incremental updates, matters less here because a rebuild of a 10 x 10 x 4 m arena is ~0.1 s.
+// Why our own rather than Debian's dynamicEDT3D (both measured in bench/mapping on the
+// cast_arena OctoMap at 0.05 m, see src/mapping/README.md): the dense EDT builds in ~46 ms CPU
+// versus ~1.3 s for DynamicEDTOctomap (max distance 2 m), gives identical voxel distances, and
+// answers a query with one array read (~6 ns versus ~11 ns). dynamicEDT3D's strength,
+// incremental updates, matters less while a full rebuild costs tens of milliseconds.
 
 #include <vector>
 
@@ -23,8 +24,10 @@ class DistanceField {
   /// the map's resolution).
   /// Unknown voxels count as free when map.unknownIsFree(), else as occupied when
   /// `unknown_is_occupied` (safe flight through unexplored space is not assumed).
+  /// `resolution` > 0 selects a coarser grid (a voxel is occupied when any occupied leaf
+  /// overlaps it, so clearance stays conservative); 0 = the map's resolution.
   static DistanceField fromMap(const OccupancyMap& map, const core::Aabb& bounds,
-                               bool unknown_is_occupied = false);
+                               bool unknown_is_occupied = false, double resolution = 0.0);
 
   double resolution() const { return resolution_; }
   const core::Aabb& bounds() const { return bounds_; }

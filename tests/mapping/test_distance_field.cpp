@@ -24,6 +24,8 @@ TEST(DistanceField, BoundsAnalyticDistanceToABox) {
   OccupancyMap map(0.05);
   map.fillFromWorld(w, false);
   const DistanceField f = DistanceField::fromMap(map, area);
+  const DistanceField coarse = DistanceField::fromMap(map, area, false, 0.1);
+  EXPECT_EQ(coarse.sizeX(), 42);
   EXPECT_EQ(f.sizeX(), 82);  // one voxel of padding per side
   EXPECT_EQ(f.sizeZ(), 62);
   std::mt19937 rng(1);
@@ -35,6 +37,9 @@ TEST(DistanceField, BoundsAnalyticDistanceToABox) {
     const double d = f.distance(p);
     EXPECT_LE(d, truth + 1e-5) << p.transpose();
     EXPECT_GE(d, truth - slack - 1e-5) << p.transpose();
+    const double dc = coarse.distance(p);
+    EXPECT_LE(dc, truth + 1e-5) << p.transpose();
+    EXPECT_GE(dc, truth - 2 * std::sqrt(3.0) * 0.1 - 1e-5) << p.transpose();
   }
   EXPECT_EQ(f.distance({-1, 0, 0}), 0.0);                           // outside the bounds
   EXPECT_NEAR(f.voxelDistance({2.025, 1.775, 2.025}), 0.55, 1e-6);  // to the top voxel centre
