@@ -1,7 +1,13 @@
 # The `morphnav` command line: one binary, one file per subcommand (cmd_<name>.cpp).
-add_executable(morphnav main.cpp cli_common.cpp cmd_profile.cpp)
-target_link_libraries(morphnav PRIVATE morphnav::core morphnav::robot CLI11::CLI11
+add_executable(morphnav main.cpp cli_common.cpp cmd_profile.cpp cmd_bench.cpp
+  bench/bench_result.cpp bench/ground_bench.cpp)
+find_package(Boost REQUIRED COMPONENTS graph)
+target_link_libraries(morphnav PRIVATE morphnav::core morphnav::robot morphnav::planning
+                                       morphnav::control Boost::graph CLI11::CLI11
                                        nlohmann_json::nlohmann_json)
 morphnav_target_options(morphnav)
+# Benchmarks reuse the test references (random costmaps, Boost Graph reference graph).
+target_include_directories(morphnav PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests
+                                             ${PROJECT_SOURCE_DIR}/tests/planning)
 target_sources(morphnav PRIVATE cmd_map.cpp)
 target_link_libraries(morphnav PRIVATE morphnav::mapping)

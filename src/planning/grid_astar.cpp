@@ -19,14 +19,12 @@ inline double octile(int dx, int dy) {
   return (hi - lo) + kSqrt2 * lo;
 }
 
-// Min-heap on f; among equal f, prefer the larger g (deeper node): far fewer expansions on
-// plateaus of equal f, without affecting optimality.
-struct HeapLess {
-  template <typename E>
-  bool operator()(const E& a, const E& b) const {
-    return a.f > b.f || (a.f == b.f && a.g < b.g);
-  }
-};
+// Heap order: smaller f first; among equal f, the larger g (deeper node) first — far fewer
+// expansions on plateaus of equal f, without affecting optimality.
+template <typename E>
+inline bool before(const E& a, const E& b) {
+  return a.f < b.f || (a.f == b.f && a.g > b.g);
+}
 
 }  // namespace
 
@@ -70,19 +68,62 @@ double GridAStar::edgeCost(std::uint8_t into, bool diagonal, double resolution) 
   return (diagonal ? kSqrt2 : 1.0) * resolution * m;
 }
 
+void GridAStar::siftUp(std::size_t i, const HeapEntry& e) {
+  while (i > 0) {
+    const std::size_t parent = (i - 1) / 4;
+    if (!before(e, heap_[parent])) break;
+    heap_[i] = heap_[parent];
+    nodes_[heap_[i].index].heap_pos = static_cast<std::uint32_t>(i);
+    i = parent;
+  }
+  heap_[i] = e;
+  nodes_[e.index].heap_pos = static_cast<std::uint32_t>(i);
+}
+
+void GridAStar::heapPush(const HeapEntry& e) {
+  heap_.push_back(e);
+  siftUp(heap_.size() - 1, e);
+}
+
+void GridAStar::heapDecrease(std::uint32_t pos, const HeapEntry& e) {
+  siftUp(pos, e);
+}
+
+GridAStar::HeapEntry GridAStar::heapPop() {
+  const HeapEntry top = heap_.front();
+  const HeapEntry last = heap_.back();
+  heap_.pop_back();
+  const std::size_t n = heap_.size();
+  if (n == 0) return top;
+  std::size_t i = 0;
+  for (;;) {
+    const std::size_t first = 4 * i + 1;
+    if (first >= n) break;
+    std::size_t best = first;
+    const std::size_t end = std::min(first + 4, n);
+    for (std::size_t c = first + 1; c < end; ++c) {
+      if (before(heap_[c], heap_[best])) best = c;
+    }
+    if (!before(heap_[best], last)) break;
+    heap_[i] = heap_[best];
+    nodes_[heap_[i].index].heap_pos = static_cast<std::uint32_t>(i);
+    i = best;
+  }
+  heap_[i] = last;
+  nodes_[last.index].heap_pos = static_cast<std::uint32_t>(i);
+  return top;
+}
+
 void GridAStar::prepare(const mapping::Costmap2D& map) {
   if (map.sizeX() != size_x_ || map.sizeY() != size_y_) {
     size_x_ = map.sizeX();
     size_y_ = map.sizeY();
-    const std::size_t n = map.cellCount();
-    stamp_.assign(n, 0);
-    closed_.assign(n, 0);
-    g_.assign(n, 0.0);
-    parent_.assign(n, kNoParent);
+    nodes_.assign(map.cellCount(), Node{0.0, kNoParent, 0, 0});
     generation_ = 0;
   }
-  if (++generation_ == 0) {  // wrapped: invalidate everything once every 2^32 queries
-    std::fill(stamp_.begin(), stamp_.end(), 0);
+  if (++generation_ == kClosedBit) {  // wrapped: invalidate everything once every 2^31 queries
+    for (auto& n : nodes_)
+      n.stamp = 0;
     generation_ = 1;
   }
   heap_.clear();
@@ -134,26 +175,34 @@ GridPlanResult GridAStar::search(const mapping::Costmap2D& map, GridCell start, 
   const auto start_idx = static_cast<std::uint32_t>(map.index(start.x, start.y));
   const auto goal_idx = static_cast<std::uint32_t>(map.index(goal.x, goal.y));
 
-  auto open = [&](std::uint32_t idx, double g, std::uint32_t parent, int x, int y) {
-    stamp_[idx] = gen;
-    closed_[idx] = 0;
-    g_[idx] = g;
-    parent_[idx] = parent;
-    heap_.push_back({g + res * octile(x - goal.x, y - goal.y), g, idx});
-    std::push_heap(heap_.begin(), heap_.end(), HeapLess{});
+  Node* nodes = nodes_.data();
+  // First discovery pushes; an improvement of an open cell decreases its key in place.
+  auto open = [&](std::uint32_t idx, double g, std::uint32_t parent, int x, int y, bool seen) {
+    Node& n = nodes[idx];
+    const HeapEntry e{g + res * octile(x - goal.x, y - goal.y), static_cast<float>(g), idx};
+    n.g = g;
+    n.parent = parent;
+    if (seen) {
+      heapDecrease(n.heap_pos, e);
+    } else {
+      n.stamp = gen;
+      heapPush(e);
+    }
   };
-  open(start_idx, 0.0, kNoParent, start.x, start.y);
+  open(start_idx, 0.0, kNoParent, start.x, start.y, false);
 
   GridPlanResult r;
   static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  const double step_len[2] = {res, kSqrt2 * res};
+  std::int64_t offset[8];
+  for (int k = 0; k < 8; ++k)
+    offset[k] = static_cast<std::int64_t>(kDy[k]) * nx + kDx[k];
   bool found = false;
   while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), HeapLess{});
-    const std::uint32_t idx = heap_.back().index;
-    heap_.pop_back();
-    if (closed_[idx]) continue;  // stale entry (lazy deletion)
-    closed_[idx] = 1;
+    const std::uint32_t idx = heapPop().index;
+    Node& node = nodes[idx];
+    node.stamp |= kClosedBit;
     ++r.expansions;
     if (idx == goal_idx) {
       found = true;
@@ -165,31 +214,33 @@ GridPlanResult GridAStar::search(const mapping::Costmap2D& map, GridCell start, 
     }
     const int x = static_cast<int>(idx % static_cast<std::uint32_t>(nx));
     const int y = static_cast<int>(idx / static_cast<std::uint32_t>(nx));
-    const double g = g_[idx];
-    bool orth_free[4];
+    const double g = node.g;
+    // Multipliers of the 8 neighbours (0 = blocked or off the map); interior cells skip the
+    // bounds tests.
+    double m[8];
+    if (x > 0 && y > 0 && x < nx - 1 && y < ny - 1) {
+      for (int k = 0; k < 8; ++k)
+        m[k] = step_multiplier_[costs[idx + offset[k]]];
+    } else {
+      for (int k = 0; k < 8; ++k) {
+        const int qx = x + kDx[k], qy = y + kDy[k];
+        m[k] = (qx >= 0 && qy >= 0 && qx < nx && qy < ny) ? step_multiplier_[costs[idx + offset[k]]]
+                                                          : 0.0;
+      }
+    }
+    // No corner cutting: both orthogonal neighbours of a diagonal step must be free.
+    if (m[0] == 0.0 || m[2] == 0.0) m[4] = 0.0;
+    if (m[0] == 0.0 || m[3] == 0.0) m[5] = 0.0;
+    if (m[1] == 0.0 || m[2] == 0.0) m[6] = 0.0;
+    if (m[1] == 0.0 || m[3] == 0.0) m[7] = 0.0;
     for (int k = 0; k < 8; ++k) {
-      const int qx = x + kDx[k];
-      const int qy = y + kDy[k];
-      bool free = qx >= 0 && qy >= 0 && qx < nx && qy < ny;
-      std::uint32_t q = 0;
-      double m = 0.0;
-      if (free) {
-        q = static_cast<std::uint32_t>(qy * nx + qx);
-        m = step_multiplier_[costs[q]];
-        free = m > 0.0;
-      }
-      if (k < 4) {
-        orth_free[k] = free;
-      } else {
-        // No corner cutting: both orthogonal neighbours of a diagonal step must be free.
-        const bool sx = kDx[k] > 0 ? orth_free[0] : orth_free[1];
-        const bool sy = kDy[k] > 0 ? orth_free[2] : orth_free[3];
-        free = free && sx && sy;
-      }
-      if (!free) continue;
-      if (stamp_[q] == gen && closed_[q]) continue;
-      const double ng = g + (k < 4 ? res : kSqrt2 * res) * m;
-      if (stamp_[q] != gen || ng < g_[q]) open(q, ng, idx, qx, qy);
+      if (m[k] == 0.0) continue;
+      const auto q = static_cast<std::uint32_t>(static_cast<std::int64_t>(idx) + offset[k]);
+      const Node& nq = nodes[q];
+      const bool seen = (nq.stamp & ~kClosedBit) == gen;
+      if (seen && (nq.stamp & kClosedBit)) continue;
+      const double ng = g + step_len[k >= 4] * m[k];
+      if (!seen || ng < nq.g) open(q, ng, idx, x + kDx[k], y + kDy[k], seen);
     }
   }
   if (!found) {
@@ -197,8 +248,8 @@ GridPlanResult GridAStar::search(const mapping::Costmap2D& map, GridCell start, 
     return r;
   }
   r.status = GridPlanStatus::kSuccess;
-  r.cost = g_[goal_idx];
-  for (std::uint32_t i = goal_idx; i != kNoParent; i = parent_[i]) {
+  r.cost = nodes_[goal_idx].g;
+  for (std::uint32_t i = goal_idx; i != kNoParent; i = nodes_[i].parent) {
     r.cells.push_back({static_cast<int>(i % static_cast<std::uint32_t>(nx)),
                        static_cast<int>(i / static_cast<std::uint32_t>(nx))});
   }

@@ -78,20 +78,31 @@ class GridAStar {
  private:
   struct HeapEntry {
     double f;
-    double g;
+    float g;  ///< tie-break only: among equal f, the deeper node first
     std::uint32_t index;
   };
+  // Indexed 4-ary min-heap on (f, -g) with decrease-key: half the depth of a binary heap, and
+  // no duplicate entries (8-connected grids improve a frontier cell ~2 times on average).
+  void heapPush(const HeapEntry& e);
+  void heapDecrease(std::uint32_t pos, const HeapEntry& e);
+  HeapEntry heapPop();
+  void siftUp(std::size_t i, const HeapEntry& e);
   void prepare(const mapping::Costmap2D& map);
   GridPlanResult search(const mapping::Costmap2D& map, GridCell start, GridCell goal);
 
   GridAStarParams params_;
   double step_multiplier_[256];  ///< 0 = blocked, else 1 + w * c / 252
   int size_x_ = 0, size_y_ = 0;
+  // All per-cell search state in one record: one cache line touch per neighbour.
+  struct Node {
+    double g;
+    std::uint32_t parent;
+    std::uint32_t stamp;     ///< generation (bits 0..30) in which it was opened; bit 31 = closed
+    std::uint32_t heap_pos;  ///< index in heap_ while open
+  };
+  static constexpr std::uint32_t kClosedBit = 0x80000000u;
   std::uint32_t generation_ = 0;
-  std::vector<std::uint32_t> stamp_;  ///< generation in which g_/parent_ were written
-  std::vector<std::uint8_t> closed_;  ///< valid where stamp_ == generation_
-  std::vector<double> g_;
-  std::vector<std::uint32_t> parent_;
+  std::vector<Node> nodes_;
   std::vector<HeapEntry> heap_;
 };
 

@@ -1,0 +1,39 @@
+#include "bench/bench_result.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <limits>
+
+namespace morphnav::bench {
+
+nlohmann::json BenchResult::toJson() const {
+  nlohmann::json j = {{"name", name}, {"ours_ms", ours_ms}};
+  j["peer"] = peer.empty() ? nlohmann::json(nullptr) : nlohmann::json(peer);
+  j["peer_ms"] = peer_ms ? nlohmann::json(*peer_ms) : nlohmann::json(nullptr);
+  j["ratio"] =
+      (peer_ms && ours_ms > 0.0) ? nlohmann::json(*peer_ms / ours_ms) : nlohmann::json(nullptr);
+  for (const auto& [k, v] : extra.items())
+    j[k] = v;
+  return j;
+}
+
+namespace {
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+}  // namespace
+
+double timeMs(const std::function<void()>& fn, int repeats) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < repeats; ++i) {
+    const double t0 = threadCpuMs();
+    fn();
+    best = std::min(best, threadCpuMs() - t0);
+  }
+  return best;
+}
+
+}  // namespace morphnav::bench
