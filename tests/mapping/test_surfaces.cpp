@@ -66,3 +66,31 @@ TEST(DrivableSurfaces, CastArenaEnclosureIsSeparateFromTheOutside) {
 
 }  // namespace
 }  // namespace morphnav::mapping
+
+namespace morphnav::mapping {
+namespace {
+
+// Which surface each goal (and the start) lies on, for every shipped scenario.
+std::vector<int> surfaceIds(const std::string& name) {
+  const world::Scenario sc = world::loadBuiltinScenario(name);
+  OccupancyMap map(sc.mapping.resolution);
+  map.fillFromWorld(sc.world, true);
+  CostmapBuilder b(sc.world.bounds(), sc.world.groundHeight(),
+                   CostmapParams::fromProfile(sc.robot, sc.mapping));
+  b.build(map);
+  const auto s = DrivableSurfaces::extract(b, sc.robot.ugv.circumscribedRadius());
+  std::vector<int> ids{s.surfaceAt(sc.start.position.x(), sc.start.position.y())};
+  for (const auto& g : sc.goals) ids.push_back(s.surfaceAt(g.position.x(), g.position.y()));
+  return ids;
+}
+
+TEST(DrivableSurfaces, ShippedScenarioGoalsLieOnTheIntendedSurfaces) {
+  EXPECT_EQ(surfaceIds("open_field"), (std::vector<int>{0, 0, 0, 0}));
+  EXPECT_EQ(surfaceIds("warehouse"), (std::vector<int>{0, 0, 0, 0, 0}));  // aisles passable
+  EXPECT_EQ(surfaceIds("gap_detour"), (std::vector<int>{0, 0}));  // connected via the gap
+  EXPECT_EQ(surfaceIds("platform"), (std::vector<int>{0, 0, 1, 1}));
+  EXPECT_EQ(surfaceIds("cast_arena"), (std::vector<int>{0, 0, 1, 1}));
+}
+
+}  // namespace
+}  // namespace morphnav::mapping
