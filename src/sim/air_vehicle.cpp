@@ -249,9 +249,10 @@ void AirVehicle::step(double dt, double surface_z) {
   thrust_n_ = powered ? thrust.norm() : 0.0;
 
   const Vec3 w = wind(dt);
-  if (powered) {
+  if (powered || !on_surface_) {  // unpowered off the surface: motors cut in flight, it falls
     const Vec3 rel = v_ - w;
-    const Vec3 accel = a_rotor_ - params_.drag_coefficient * rel.norm() * rel / profile_.mass;
+    const Vec3 accel = a_rotor_ - params_.drag_coefficient * rel.norm() * rel / profile_.mass -
+                       (powered ? Vec3::Zero() : Vec3(0, 0, g));
     v_ += accel * dt;
     p_ += v_ * dt;
     yaw_ = core::wrapAngle(yaw_ + yaw_rate_ * dt);

@@ -51,8 +51,9 @@ class AirVehicle {
 
   FlightPhase phase() const { return phase_; }
   bool armed() const { return phase_ != FlightPhase::kDisarmed; }
+  /// Resting on a surface and not flying (a vehicle disarmed in the air is falling, not landed).
   bool landed() const {
-    return phase_ == FlightPhase::kDisarmed || phase_ == FlightPhase::kArmedLanded;
+    return on_surface_ && (phase_ == FlightPhase::kDisarmed || phase_ == FlightPhase::kArmedLanded);
   }
   const core::Vec3& position() const { return p_; }
   const core::Vec3& velocity() const { return v_; }

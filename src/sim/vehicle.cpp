@@ -109,8 +109,8 @@ bool Vehicle::arm() {
   return air_.arm();
 }
 
-bool Vehicle::disarm() {
-  return air_.disarm();
+bool Vehicle::disarm(bool force) {
+  return air_.disarm(force);
 }
 
 bool Vehicle::takeoff(double altitude_above_surface) {

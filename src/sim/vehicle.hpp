@@ -78,7 +78,8 @@ class Vehicle {
 
   // --- flight-controller face ---
   bool arm();  ///< only in the UAS configuration, landed, battery above 0
-  bool disarm();
+  /// Refused in the air unless forced (ArduCopter's force-disarm: the motors stop, it falls).
+  bool disarm(bool force = false);
   bool takeoff(double altitude_above_surface);
   bool land();
   void setPositionTarget(const core::Vec3& position, std::optional<double> yaw = std::nullopt);

@@ -159,3 +159,18 @@ TEST(Air, WindGustsPerturbButTheControllerHolds) {
   EXPECT_LT((pos - core::Vec3(0, 0, 1.5)).norm(), 0.5);
   EXPECT_FALSE(f.sim.failed());
 }
+
+TEST(Air, ForcedDisarmInFlightFallsAndIsAHardLanding) {
+  Flight f;
+  ASSERT_TRUE(f.airborne(2.0));
+  EXPECT_FALSE(f.sim.vehicle().disarm());  // refused in the air
+  ASSERT_TRUE(f.sim.vehicle().disarm(true));
+  EXPECT_FALSE(f.sim.vehicle().air().landed());
+  EXPECT_TRUE(f.sim.runUntil([&] { return f.sim.vehicle().air().landed(); }, 5.0));
+  EXPECT_DOUBLE_EQ(f.sim.vehicle().pose().position.z(), 0.0);
+  EXPECT_TRUE(f.sim.failed());
+  bool hard = false;
+  for (const auto& e : f.sim.eventLog())
+    hard = hard || e.type == SimEventType::kHardLanding;
+  EXPECT_TRUE(hard);
+}
