@@ -1,6 +1,7 @@
 #include "cli_common.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -61,6 +62,45 @@ void Table::print(std::ostream& os) const {
         total += width[i] + (i ? 2 : 0);
       os << std::string(total, '-') << "\n";
     }
+  }
+}
+
+std::vector<double> parseNumbers(const std::string& text, std::size_t n,
+                                 const std::string& option) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || !std::isfinite(v)) {
+      throw InputError(option + ": '" + item + "' is not a finite number (expected " +
+                       std::to_string(n) + " comma-separated numbers, e.g. " +
+                       (n == 2 ? "1.5,-2" : "1.5,-2,0") + ")");
+    }
+    out.push_back(v);
+  }
+  if (out.size() != n) {
+    throw InputError(option + ": expected " + std::to_string(n) +
+                     " comma-separated numbers, got '" + text + "'");
+  }
+  return out;
+}
+
+world::Scenario loadScenarioArg(const std::string& name_or_path) {
+  try {
+    return world::loadScenarioByNameOrPath(name_or_path);
+  } catch (const core::ConfigError&) {
+    throw;
+  } catch (const std::invalid_argument& e) {
+    throw InputError(name_or_path + ": " + e.what());
+  } catch (const std::runtime_error& e) {  // e.g. an unreadable point-cloud file
+    throw InputError(e.what());
   }
 }
 

@@ -5,8 +5,11 @@
 #include <iosfwd>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "world/scenario.hpp"
 
 namespace morphnav::cli {
 
@@ -40,6 +43,13 @@ class Table {
  private:
   std::vector<std::vector<std::string>> rows_;
 };
+
+/// Parses "x,y" or "x,y,z" (exactly `n` finite numbers) for option `option`; throws InputError.
+std::vector<double> parseNumbers(const std::string& text, std::size_t n, const std::string& option);
+
+/// Loads a scenario given as a builtin name or a path; every input problem becomes a
+/// core::ConfigError or InputError (exit code 2).
+world::Scenario loadScenarioArg(const std::string& name_or_path);
 
 /// Fixed-point formatting helper ("%.{digits}f").
 std::string fmt(double v, int digits = 2);

@@ -9,5 +9,6 @@ namespace morphnav::cli {
 void registerProfileCommand(CLI::App& app, int& exit_code);
 void registerMapCommand(CLI::App& app, int& exit_code);
 void registerBenchCommand(CLI::App& app, int& exit_code);
+void registerPlanGroundCommand(CLI::App& app, int& exit_code);
 
 }  // namespace morphnav::cli

@@ -22,6 +22,7 @@ int runMain(int argc, char** argv) {
   cli::registerProfileCommand(app, exit_code);
   cli::registerMapCommand(app, exit_code);
   cli::registerBenchCommand(app, exit_code);
+  cli::registerPlanGroundCommand(app, exit_code);
 
   app.parse_complete_callback([&] {
     if (!core::setLogLevel(log_level)) {

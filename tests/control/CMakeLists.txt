@@ -1,4 +1,4 @@
 morphnav_add_test(test_control
-  SOURCES test_footprint.cpp test_dwa.cpp
-  DEPS morphnav::control morphnav::planning)
+  SOURCES test_footprint.cpp test_dwa.cpp test_ground_scenarios.cpp
+  DEPS morphnav::control morphnav::planning morphnav::mapping)
 target_include_directories(test_control PRIVATE ${PROJECT_SOURCE_DIR}/tests)
