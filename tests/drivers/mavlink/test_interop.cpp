@@ -96,6 +96,7 @@ void expectFieldsEqual(const json& ours, const json& theirs, const std::string& 
 
 TEST(MavlinkInterop, NodeMavlinkDecodesWhatWeSend) {
   requirePeer();
+  if (HasFatalFailure()) return;
   const std::size_t types = allLayouts().size();
   FILE* peer =
       ::popen(nodeCommand("receive " + std::to_string(2 * types) + " " + kPassphrase).c_str(), "r");
@@ -143,6 +144,7 @@ TEST(MavlinkInterop, NodeMavlinkDecodesWhatWeSend) {
 
 TEST(MavlinkInterop, WeDecodeWhatNodeMavlinkSends) {
   requirePeer();
+  if (HasFatalFailure()) return;
   UdpSocket sock = UdpSocket::bind("127.0.0.1:0");
   std::string ids;
   for (const MessageLayout* l : allLayouts()) {
