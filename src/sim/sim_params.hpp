@@ -109,7 +109,7 @@ struct SimParams {
   CameraParams camera;
 };
 
-/// Reads a `sim:` block (keys as in config/sim.yaml / README); absent keys keep defaults.
+/// Reads a `sim:` block (keys and defaults: src/sim/README.md); absent keys keep `defaults`.
 /// Throws core::ConfigError for unknown keys, wrong types and out-of-range values.
 SimParams loadSimParams(const core::ConfigNode& node, SimParams defaults = {});
 

@@ -134,6 +134,7 @@ AirState Vehicle::airState() const {
   s.velocity = vel_;
   s.yaw = pose_.yaw();
   s.yaw_rate = kin_.angular_velocity_body.z();
+  s.body_rates = kin_.angular_velocity_body;
   s.active_target = air_.activeTarget();
   s.thrust_n = air_.thrustN();
   return s;

@@ -54,6 +54,7 @@ struct AirState {
   core::Vec3 velocity = core::Vec3::Zero();
   double yaw = 0.0;
   double yaw_rate = 0.0;
+  core::Vec3 body_rates = core::Vec3::Zero();  ///< FLU, rad/s (from the attitude change)
   std::optional<core::Vec3> active_target;
   double thrust_n = 0.0;
 };

@@ -80,7 +80,7 @@ TEST(Camera, DepthOfARotatedWall) {
   world::Solid wall = world::Solid::box({3.0, 0.0, 5.0}, {0.2, 20.0, 10.0}, yaw);
   const Vec3 n(-std::cos(yaw), -std::sin(yaw), 0.0);  // faces the camera at the origin
   const double c = n.dot(wall.center) + 0.1;          // half thickness
-  RgbdCamera cam(quietCamera(320, 240), 1);
+  RgbdCamera cam(quietCamera(), 1);
   const core::Pose3 pose = cameraPose({0.0, 0.0, 1.0}, 0.0, 0.0);
   const RgbdFrame f = cam.renderFromCamera(flatWorld({wall}), pose, 0);
   const auto& k = f.intrinsics;
@@ -109,7 +109,7 @@ TEST(Camera, RangeLimits) {
 }
 
 TEST(Camera, NoiseGrowsWithTheSquareOfDepth) {
-  CameraParams p = quietCamera(320, 240);
+  CameraParams p = quietCamera();
   p.noise = true;
   RgbdCamera cam(p, 5);
   for (double z : {1.0, 4.0}) {
@@ -134,7 +134,7 @@ TEST(Camera, OutputDoesNotDependOnTheThreadCount) {
   RgbdFrame frames[3];
   int i = 0;
   for (int threads : {1, 2, 5}) {
-    CameraParams p = quietCamera(320, 240);
+    CameraParams p = quietCamera();
     p.noise = true;
     p.threads = threads;
     RgbdCamera cam(p, 11);

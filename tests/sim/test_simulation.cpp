@@ -103,7 +103,7 @@ TEST(Simulation, CameraFramesAtTheirRateWhenEnabled) {
   p.camera.enabled = true;
   p.camera.width = 160;
   p.camera.height = 120;
-  p.camera.rate_hz = 10.0;
+  p.camera.rate_hz = 5.0;
   Simulation sim = Simulation::fromScenario(world::loadBuiltinScenario("cast_arena"), p);
   int frames = 0;
   for (int i = 0; i < 200; ++i) {  // 1 s
@@ -114,7 +114,7 @@ TEST(Simulation, CameraFramesAtTheirRateWhenEnabled) {
       EXPECT_EQ(f->depth.size(), 160u * 120u);
     }
   }
-  EXPECT_EQ(frames, 11);  // the first step, then every 0.1 s up to and including t = 1 s
+  EXPECT_EQ(frames, 6);  // the first step, then every 0.2 s up to and including t = 1 s
 }
 
 TEST(SimParams, LoadsAndValidatesTheSimBlock) {
