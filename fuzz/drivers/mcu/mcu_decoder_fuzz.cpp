@@ -85,14 +85,29 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const Packet& p = decoder.packet();
     check(p.version == kProtocolVersion && p.payload_size <= kMaxPayload);
     switch (p.type) {
-      case MsgType::kWheelSpeeds: roundTrip<WheelSpeedsMsg>(p); break;
-      case MsgType::kJointTargets: roundTrip<JointTargetsMsg>(p); break;
-      case MsgType::kMorphCommand: roundTrip<MorphCommandMsg>(p); break;
-      case MsgType::kHeartbeat: roundTrip<HeartbeatMsg>(p); break;
-      case MsgType::kMorphAck: roundTrip<MorphAckMsg>(p); break;
-      case MsgType::kMorphDone: roundTrip<MorphDoneMsg>(p); break;
-      case MsgType::kStatus: roundTrip<StatusMsg>(p); break;
-      default: break;
+      case MsgType::kWheelSpeeds:
+        roundTrip<WheelSpeedsMsg>(p);
+        break;
+      case MsgType::kJointTargets:
+        roundTrip<JointTargetsMsg>(p);
+        break;
+      case MsgType::kMorphCommand:
+        roundTrip<MorphCommandMsg>(p);
+        break;
+      case MsgType::kHeartbeat:
+        roundTrip<HeartbeatMsg>(p);
+        break;
+      case MsgType::kMorphAck:
+        roundTrip<MorphAckMsg>(p);
+        break;
+      case MsgType::kMorphDone:
+        roundTrip<MorphDoneMsg>(p);
+        break;
+      case MsgType::kStatus:
+        roundTrip<StatusMsg>(p);
+        break;
+      default:
+        break;
     }
   }
   const DecoderStats& st = decoder.stats();
