@@ -13,6 +13,7 @@
 #include "mapping/drivable_surfaces.hpp"
 #include "mapping/occupancy_map.hpp"
 #include "mapping/point_cloud_io.hpp"
+#include "mapping/scenario_maps.hpp"
 #include "world/scenario.hpp"
 
 namespace morphnav::cli {
@@ -48,32 +49,20 @@ int runMap(const MapArgs& args) {
       throw InputError(e.what());
     }
   }();
-  const auto t_fill = std::chrono::steady_clock::now();
-  mapping::OccupancyMap map(sc.mapping.resolution);
-  std::size_t cloud_points = 0;
-  try {
-    if (sc.octomap) {
-      map = mapping::OccupancyMap::loadBt(*sc.octomap);
-    } else {
-      map.fillFromWorld(sc.world, true);
+  // The shared pipeline (mapping::buildScenarioMaps) for the 3D map and the costmap; surfaces
+  // and the distance field are timed separately here.
+  const auto t_map = std::chrono::steady_clock::now();
+  mapping::ScenarioMaps maps = [&] {
+    try {
+      return mapping::buildScenarioMaps(sc, {false, false});
+    } catch (const mapping::MapInputError& e) {
+      throw InputError(e.what());
     }
-    if (sc.point_cloud) {
-      const mapping::PointCloud cloud = mapping::readPointCloudFile(*sc.point_cloud);
-      cloud_points = cloud.size();
-      map.insertOccupiedPoints(cloud);
-    }
-  } catch (const mapping::PointCloudError& e) {
-    throw InputError(e.what());
-  } catch (const std::runtime_error& e) {
-    throw InputError(e.what());  // unreadable .bt
-  }
-  const double fill_ms = msSince(t_fill);
-
-  const auto t_cost = std::chrono::steady_clock::now();
-  mapping::CostmapBuilder builder(sc.world.bounds(), sc.world.groundHeight(),
-                                  mapping::CostmapParams::fromProfile(sc.robot, sc.mapping));
-  builder.build(map);
-  const double costmap_ms = msSince(t_cost);
+  }();
+  const double map_ms = msSince(t_map);
+  const mapping::OccupancyMap& map = maps.occupancy;
+  const mapping::CostmapBuilder& builder = maps.costmap;
+  const std::size_t cloud_points = maps.cloud_points;
   const auto t_surf = std::chrono::steady_clock::now();
   const auto surfaces =
       mapping::DrivableSurfaces::extract(builder, sc.robot.ugv.circumscribedRadius());
@@ -151,8 +140,7 @@ int runMap(const MapArgs& args) {
         {"unknown", unknown}}},
       {"surfaces", surf},
       {"distance_field", {{"size", {esdf.sizeX(), esdf.sizeY(), esdf.sizeZ()}}}},
-      {"timings_ms",
-       {{"map", fill_ms}, {"costmap", costmap_ms}, {"surfaces", surfaces_ms}, {"esdf", esdf_ms}}},
+      {"timings_ms", {{"map_and_costmap", map_ms}, {"surfaces", surfaces_ms}, {"esdf", esdf_ms}}},
       {"files",
        {(dir / "map.bt").string(), (dir / "costmap.pgm").string(),
         (dir / "costmap_raw.pgm").string(), (dir / "costmap.yaml").string()}},
@@ -181,9 +169,8 @@ int runMap(const MapArgs& args) {
     s.row({std::to_string(x.id), fmt(x.height, 2), fmt(x.area_m2, 2), fmt(x.max_clearance, 2)});
   }
   s.print(std::cout);
-  std::cout << "\ntimings: map " << fmt(fill_ms, 1) << " ms, costmap " << fmt(costmap_ms, 1)
-            << " ms, surfaces " << fmt(surfaces_ms, 1) << " ms, distance field " << fmt(esdf_ms, 1)
-            << " ms\n";
+  std::cout << "\ntimings: 3D map + costmap " << fmt(map_ms, 1) << " ms, surfaces "
+            << fmt(surfaces_ms, 1) << " ms, distance field " << fmt(esdf_ms, 1) << " ms\n";
   return kExitOk;
 }
 
