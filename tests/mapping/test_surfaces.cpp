@@ -80,14 +80,15 @@ std::vector<int> surfaceIds(const std::string& name) {
   b.build(map);
   const auto s = DrivableSurfaces::extract(b, sc.robot.ugv.circumscribedRadius());
   std::vector<int> ids{s.surfaceAt(sc.start.position.x(), sc.start.position.y())};
-  for (const auto& g : sc.goals) ids.push_back(s.surfaceAt(g.position.x(), g.position.y()));
+  for (const auto& g : sc.goals)
+    ids.push_back(s.surfaceAt(g.position.x(), g.position.y()));
   return ids;
 }
 
 TEST(DrivableSurfaces, ShippedScenarioGoalsLieOnTheIntendedSurfaces) {
   EXPECT_EQ(surfaceIds("open_field"), (std::vector<int>{0, 0, 0, 0}));
   EXPECT_EQ(surfaceIds("warehouse"), (std::vector<int>{0, 0, 0, 0, 0}));  // aisles passable
-  EXPECT_EQ(surfaceIds("gap_detour"), (std::vector<int>{0, 0}));  // connected via the gap
+  EXPECT_EQ(surfaceIds("gap_detour"), (std::vector<int>{0, 0}));          // connected via the gap
   EXPECT_EQ(surfaceIds("platform"), (std::vector<int>{0, 0, 1, 1}));
   EXPECT_EQ(surfaceIds("cast_arena"), (std::vector<int>{0, 0, 1, 1}));
 }
