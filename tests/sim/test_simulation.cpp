@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
+#include "robot/energy_model.hpp"
 #include "sim/scripted_mission.hpp"
 #include "sim_test_util.hpp"
 #include "world/scenario.hpp"
@@ -136,4 +138,31 @@ TEST(SimParams, LoadsAndValidatesTheSimBlock) {
     const auto n = core::ConfigNode::loadString(bad, "<bad>");
     EXPECT_THROW(loadSimParams(n), core::ConfigError) << bad;
   }
+}
+
+TEST(Simulation, MeasuredEnergyIsComparableWithThePlannerModel) {
+  // The planner's edge costs for the scripted path vs what the simulated actuators drew.
+  const auto scenario = world::loadBuiltinScenario("cast_arena");
+  Simulation sim = Simulation::fromScenario(scenario);
+  ScriptedMission mission(castArenaScript());
+  ASSERT_TRUE(mission.run(sim, 300.0));
+  const robot::EnergyModel model(scenario.robot);
+  using core::Vec3;
+  const Vec3 start = scenario.start.position;
+  const double ground_pred = model.groundEdgeCost(start, {-3.3, -1.0, 0}) +
+                             model.groundEdgeCost({-3.3, -1.0, 0}, {-2.5, 2.0, 0}) +
+                             model.groundEdgeCost({1.5, 1.0, 0}, {3.2, -1.0, 0});
+  const double air_pred = model.flyingEdgeCost({-2.5, 2.0, 0}, {-2.5, 2.0, 1.5}) +
+                          model.flyingEdgeCost({-2.5, 2.0, 1.5}, {1.5, 1.0, 1.5}) +
+                          model.flyingEdgeCost({1.5, 1.0, 1.5}, {1.5, 1.0, 0});
+  const auto& b = sim.vehicle().battery();
+  const double ground = b.energyJ(EnergyBucket::kGround), air = b.energyJ(EnergyBucket::kAir);
+  std::printf("ground: predicted %.0f J, measured %.0f J; air: predicted %.0f J, measured %.0f J\n",
+              ground_pred, ground, air_pred, air);
+  // Driving: the pure pursuit turns on the spot and stands still at times; within 2x.
+  EXPECT_GT(ground, 0.5 * ground_pred);
+  EXPECT_LT(ground, 2.0 * ground_pred);
+  // Flying costs more than the model: the 1 s latency and settling are spent hovering.
+  EXPECT_GT(air, air_pred);
+  EXPECT_LT(air, 4.0 * air_pred);
 }
