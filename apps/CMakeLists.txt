@@ -9,5 +9,5 @@ morphnav_target_options(morphnav)
 # Benchmarks reuse the test references (random costmaps, Boost Graph reference graph).
 target_include_directories(morphnav PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests
                                              ${PROJECT_SOURCE_DIR}/tests/planning)
-target_sources(morphnav PRIVATE cmd_map.cpp cmd_plan_ground.cpp)
+target_sources(morphnav PRIVATE cmd_map.cpp cmd_plan_ground.cpp cmd_plan.cpp)
 target_link_libraries(morphnav PRIVATE morphnav::mapping)

@@ -10,5 +10,6 @@ void registerProfileCommand(CLI::App& app, int& exit_code);
 void registerMapCommand(CLI::App& app, int& exit_code);
 void registerBenchCommand(CLI::App& app, int& exit_code);
 void registerPlanGroundCommand(CLI::App& app, int& exit_code);
+void registerPlanCommand(CLI::App& app, int& exit_code);
 
 }  // namespace morphnav::cli

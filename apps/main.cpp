@@ -23,6 +23,7 @@ int runMain(int argc, char** argv) {
   cli::registerMapCommand(app, exit_code);
   cli::registerBenchCommand(app, exit_code);
   cli::registerPlanGroundCommand(app, exit_code);
+  cli::registerPlanCommand(app, exit_code);
 
   app.parse_complete_callback([&] {
     if (!core::setLogLevel(log_level)) {

@@ -34,7 +34,8 @@ air:                                # UAS mode (quadrotor, ArduCopter guided mod
   descent_rate_mps: 0.5
   max_accel_mps2: 1.5
   max_yaw_rate_rps: 1.0
-  takeoff_altitude_m: 1.5           # fixed flight height of the paper's experiment
+  takeoff_altitude_m: 1.8           # fixed flight height (paper: "a fixed height"); clears the
+                                    # 1 m wall with the 0.5 m UAS sphere
   max_altitude_m: 3.5
 
 battery:                            # 6S 4000 mAh LiPo: 22.2 V x 4 Ah = 88.8 Wh = 319.68 kJ

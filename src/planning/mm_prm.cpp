@@ -1,0 +1,267 @@
+#include "planning/mm_prm.hpp"
+
+#include <nanoflann.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <thread>
+
+namespace morphnav::planning {
+namespace {
+
+constexpr double kSurfaceSnap = 0.15;  // m: a point this close above a surface is on it
+
+// nanoflann adaptor over roadmap node positions.
+struct NodeCloud {
+  const std::vector<RoadmapNode>* nodes;
+  std::size_t kdtree_get_point_count() const { return nodes->size(); }
+  double kdtree_get_pt(std::size_t i, std::size_t dim) const { return (*nodes)[i].position[dim]; }
+  template <class B>
+  bool kdtree_get_bbox(B&) const {
+    return false;
+  }
+};
+using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, NodeCloud>,
+                                                   NodeCloud, 3, std::uint32_t>;
+
+core::Vec3 airPoint(const MmPrmContext& ctx, const RoadmapNode& n) {
+  if (n.kind == NodeKind::kAir) return n.position;
+  return n.position + core::Vec3(0, 0, takeoffHeight(ctx));
+}
+
+bool isLandingSpot(const MmPrmContext& ctx, const core::Vec3& ground_point) {
+  return ctx.ground->obstacleDistance(ground_point) >= ctx.air->radius() &&
+         ctx.air->stateValid(ground_point + core::Vec3(0, 0, takeoffHeight(ctx)));
+}
+
+RoadmapNode groundNode(const MmPrmContext& ctx, const core::Vec3& p, int surface) {
+  RoadmapNode n;
+  n.kind = NodeKind::kGround;
+  n.surface = surface;
+  n.position = {p.x(), p.y(), ctx.ground->surfaces().surfaces()[surface].height};
+  n.landing = isLandingSpot(ctx, n.position);
+  return n;
+}
+
+// Directed edges between node i and node j in both directions; false when neither mode is valid.
+bool makeEdges(const MmPrmContext& ctx, const Roadmap& r, std::uint32_t i, std::uint32_t j,
+               std::vector<std::pair<std::uint32_t, RoadmapEdge>>& out) {
+  const RoadmapNode& a = r.nodes[i];
+  const RoadmapNode& b = r.nodes[j];
+  const float g_ab = driveCost(ctx, a, b);
+  const float g_ba = std::isfinite(g_ab) ? driveCost(ctx, b, a) : kNoEdge;
+  const float f_ab = flightCost(ctx, a, b);
+  const float f_ba = std::isfinite(f_ab) ? flightCost(ctx, b, a) : kNoEdge;
+  if (!std::isfinite(g_ab) && !std::isfinite(f_ab)) return false;
+  out.push_back({i, {j, g_ab, f_ab}});
+  out.push_back({j, {i, g_ba, f_ba}});
+  return true;
+}
+
+}  // namespace
+
+double takeoffHeight(const MmPrmContext& ctx) {
+  // The distance field under-reports by up to sqrt(3) voxels: clear the surface by that too.
+  return ctx.air->radius() + std::sqrt(3.0) * ctx.air->field().resolution() + 0.03;
+}
+
+float flightCost(const MmPrmContext& ctx, const RoadmapNode& a, const RoadmapNode& b) {
+  if ((a.kind == NodeKind::kGround && !a.landing) || (b.kind == NodeKind::kGround && !b.landing)) {
+    return kNoEdge;
+  }
+  const core::Vec3 pa = airPoint(ctx, a), pb = airPoint(ctx, b);
+  if (!ctx.air->motionValid(pa, pb)) return kNoEdge;
+  const auto& e = *ctx.energy;
+  return static_cast<float>(e.flyingEdgeCost(a.position, pa) + e.flyingEdgeCost(pa, pb) +
+                            e.flyingEdgeCost(pb, b.position));
+}
+
+float driveCost(const MmPrmContext& ctx, const RoadmapNode& a, const RoadmapNode& b) {
+  if (a.kind != NodeKind::kGround || b.kind != NodeKind::kGround || a.surface != b.surface) {
+    return kNoEdge;
+  }
+  if (!ctx.ground->motionValid(a.position, b.position)) return kNoEdge;
+  return static_cast<float>(ctx.energy->groundEdgeCost(a.position, b.position));
+}
+
+RoadmapNode classifyPoint(const MmPrmContext& ctx, const core::Vec3& p) {
+  const int s = ctx.ground->surfaceOf(p);
+  if (s >= 0 && std::abs(p.z() - ctx.ground->surfaces().surfaces()[s].height) <= kSurfaceSnap) {
+    return groundNode(ctx, p, s);
+  }
+  RoadmapNode n;
+  n.kind = NodeKind::kAir;
+  n.position = p;
+  return n;
+}
+
+void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_new, int threads) {
+  const std::size_t n = roadmap.nodes.size();
+  NodeCloud cloud{&roadmap.nodes};
+  KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  tree.buildIndex();
+  const double r2 = roadmap.radius * roadmap.radius;
+  threads = std::max(1, threads);
+  std::vector<std::vector<std::pair<std::uint32_t, RoadmapEdge>>> parts(threads);
+  auto work = [&](int t) {
+    std::vector<std::pair<std::uint32_t, double>> hits;
+    nanoflann::SearchParams sp;
+    sp.sorted = false;
+    for (std::size_t i = first_new + t; i < n; i += threads) {
+      hits.clear();
+      tree.radiusSearch(roadmap.nodes[i].position.data(), r2, hits, sp);
+      for (const auto& [j, d2] : hits) {
+        // Each new pair once: with an old node, or with a later new node.
+        if (j == i || (j >= first_new && j < i)) continue;
+        makeEdges(ctx, roadmap, static_cast<std::uint32_t>(i), j, parts[t]);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t)
+    pool.emplace_back(work, t);
+  work(0);
+  for (auto& th : pool)
+    th.join();
+
+  std::vector<std::pair<std::uint32_t, RoadmapEdge>> all;
+  for (std::size_t i = 0; i + 1 < roadmap.offsets.size(); ++i) {
+    for (const RoadmapEdge* e = roadmap.begin(i); e != roadmap.end(i); ++e) {
+      all.push_back({static_cast<std::uint32_t>(i), *e});
+    }
+  }
+  for (auto& p : parts)
+    all.insert(all.end(), p.begin(), p.end());
+  roadmap.setEdges(std::move(all));
+}
+
+namespace {
+
+// Samples up to `count` air nodes uniformly in `box` (clipped to the flyable volume).
+void sampleAir(const MmPrmContext& ctx, const MmPrmParams& params, core::Aabb box, int count,
+               std::mt19937_64& rng, std::vector<RoadmapNode>& out) {
+  const double r = ctx.air->radius();
+  const double z_lo = ctx.ground_height + std::max(params.min_air_height, takeoffHeight(ctx));
+  const double z_hi = std::min({ctx.bounds.max.z() - r, ctx.ground_height + params.max_air_height,
+                                ctx.ground_height + ctx.energy->profile().air.max_altitude});
+  box.min = box.min.cwiseMax(core::Vec3(ctx.bounds.min.x() + r, ctx.bounds.min.y() + r, z_lo));
+  box.max = box.max.cwiseMin(core::Vec3(ctx.bounds.max.x() - r, ctx.bounds.max.y() - r, z_hi));
+  if ((box.max.array() <= box.min.array()).any()) return;
+  std::uniform_real_distribution<double> ux(box.min.x(), box.max.x()), uy(box.min.y(), box.max.y()),
+      uz(box.min.z(), box.max.z());
+  const long max_attempts = 50L * std::max(count, 1);
+  int made = 0;
+  for (long k = 0; k < max_attempts && made < count; ++k) {
+    const core::Vec3 p(ux(rng), uy(rng), uz(rng));
+    if (!ctx.air->stateValid(p)) continue;
+    RoadmapNode n;
+    n.kind = NodeKind::kAir;
+    n.position = p;
+    out.push_back(n);
+    ++made;
+  }
+}
+
+// Samples up to `count` ground nodes on the surfaces, inside `box` (x-y only).
+void sampleGround(const MmPrmContext& ctx, const core::Aabb& box, int count, std::mt19937_64& rng,
+                  std::vector<RoadmapNode>& out) {
+  const auto& surfaces = ctx.ground->surfaces();
+  if (surfaces.surfaces().empty()) return;
+  const long max_attempts = 200L * std::max(count, 1);
+  int made = 0;
+  for (long k = 0; k < max_attempts && made < count; ++k) {
+    int id = -1;
+    const core::Vec3 p = surfaces.sampleAny(rng, &id);
+    if (id < 0 || p.x() < box.min.x() || p.y() < box.min.y() || p.x() > box.max.x() ||
+        p.y() > box.max.y()) {
+      continue;
+    }
+    if (ctx.ground->surfaceOf(p) != id) continue;
+    out.push_back(groundNode(ctx, p, id));
+    ++made;
+  }
+}
+
+}  // namespace
+
+Roadmap buildMmPrm(const MmPrmContext& ctx, const MmPrmParams& params) {
+  Roadmap r;
+  r.radius = params.radius;
+  std::mt19937_64 rng(params.seed);
+  sampleGround(ctx, ctx.bounds, params.ground_nodes, rng, r.nodes);
+  sampleAir(ctx, params, ctx.bounds, params.air_nodes, rng, r.nodes);
+  r.offsets.assign(r.nodes.size() + 1, 0);
+  connectNodes(ctx, r, 0, params.threads);
+  return r;
+}
+
+std::size_t repairRoadmap(const MmPrmContext& ctx, Roadmap& roadmap, const core::Aabb& changed,
+                          const MmPrmParams& params) {
+  const std::size_t n = roadmap.nodes.size();
+  // 1. Nodes inside the region: still valid?
+  std::vector<std::int64_t> new_index(n, -1);
+  std::vector<RoadmapNode> kept;
+  for (std::size_t i = 0; i < n; ++i) {
+    RoadmapNode node = roadmap.nodes[i];
+    if (changed.contains(node.position)) {
+      if (node.kind == NodeKind::kGround) {
+        if (ctx.ground->surfaceOf(node.position) != node.surface) continue;
+        node.landing = isLandingSpot(ctx, node.position);
+      } else if (!ctx.air->stateValid(node.position)) {
+        continue;
+      }
+    }
+    new_index[i] = static_cast<std::int64_t>(kept.size());
+    kept.push_back(node);
+  }
+  // 2. Edges: drop those of removed nodes, re-validate those whose segment meets the region.
+  core::Aabb grown = changed;
+  const double pad = ctx.air->radius() + takeoffHeight(ctx);
+  grown.min -= core::Vec3::Constant(pad);
+  grown.max += core::Vec3::Constant(pad);
+  Roadmap out;
+  out.radius = roadmap.radius;
+  out.nodes = kept;
+  std::vector<std::pair<std::uint32_t, RoadmapEdge>> directed;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (new_index[i] < 0) continue;
+    for (const RoadmapEdge* e = roadmap.begin(i); e != roadmap.end(i); ++e) {
+      if (new_index[e->to] < 0) continue;
+      RoadmapEdge edge = *e;
+      edge.to = static_cast<std::uint32_t>(new_index[e->to]);
+      const auto& a = kept[static_cast<std::size_t>(new_index[i])];
+      const auto& b = kept[edge.to];
+      const core::Vec3 lo = a.position.cwiseMin(b.position), hi = a.position.cwiseMax(b.position);
+      const bool touches =
+          (lo.array() <= grown.max.array()).all() && (hi.array() >= grown.min.array()).all();
+      if (touches) {
+        edge.ground_cost = driveCost(ctx, a, b);
+        edge.air_cost = flightCost(ctx, a, b);
+        if (!std::isfinite(edge.ground_cost) && !std::isfinite(edge.air_cost)) continue;
+      }
+      directed.push_back({static_cast<std::uint32_t>(new_index[i]), edge});
+    }
+  }
+  out.setEdges(std::move(directed));
+  // 3. Resample the region in proportion to its share of the world and connect.
+  const core::Vec3 world = ctx.bounds.size();
+  const core::Vec3 clip_lo = changed.min.cwiseMax(ctx.bounds.min);
+  const core::Vec3 clip_hi = changed.max.cwiseMin(ctx.bounds.max);
+  const core::Vec3 ext = (clip_hi - clip_lo).cwiseMax(core::Vec3::Zero());
+  const double area_share = ext.x() * ext.y() / (world.x() * world.y());
+  const double volume_share = area_share * ext.z() / world.z();
+  std::mt19937_64 rng(params.seed ^
+                      static_cast<std::uint64_t>(out.nodes.size()) * 0x9E3779B97F4A7C15ull);
+  const std::size_t first_new = out.nodes.size();
+  sampleGround(ctx, changed, static_cast<int>(std::lround(params.ground_nodes * area_share)), rng,
+               out.nodes);
+  sampleAir(ctx, params, changed, static_cast<int>(std::lround(params.air_nodes * volume_share)),
+            rng, out.nodes);
+  out.offsets.resize(out.nodes.size() + 1, out.offsets.back());
+  connectNodes(ctx, out, first_new, params.threads);
+  roadmap = std::move(out);
+  return roadmap.nodes.size() - first_new;
+}
+
+}  // namespace morphnav::planning

@@ -1,0 +1,54 @@
+#pragma once
+// State validity and motion validation for the two locomotion modes (the OMPL split: planners
+// ask these, never the maps directly).
+//   ground: a point is valid on a drivable surface cell the robot centre may occupy (costmap
+//           cost < 253); a segment is valid when every costmap cell it crosses is (exact cell
+//           traversal) and both ends lie on the same surface.
+//   air:    a point is valid when a sphere of the UAS radius around it is clear in the 3D
+//           distance field; a segment when that sphere swept along it is.
+//   landing spot: a ground point where the UAS can land and take off vertically: on a surface,
+//           and at least the UAS radius from any obstacle of the costmap's height band.
+
+#include "core/geometry.hpp"
+#include "mapping/costmap_builder.hpp"
+#include "mapping/distance_field.hpp"
+#include "mapping/drivable_surfaces.hpp"
+#include "planning/grid_astar.hpp"
+
+namespace morphnav::planning {
+
+class GroundMotionValidator {
+ public:
+  GroundMotionValidator(const mapping::CostmapBuilder& costmap,
+                        const mapping::DrivableSurfaces& surfaces);
+  /// Surface id under p, or -1 when the robot centre may not be there.
+  int surfaceOf(const core::Vec3& p) const;
+  bool stateValid(const core::Vec3& p) const { return surfaceOf(p) >= 0; }
+  bool motionValid(const core::Vec3& a, const core::Vec3& b) const;
+  /// Horizontal distance from p to the nearest obstacle cell of the costmap, m.
+  double obstacleDistance(const core::Vec3& p) const;
+  const mapping::Costmap2D& costmap() const { return costmap_->costmap(); }
+  const mapping::DrivableSurfaces& surfaces() const { return *surfaces_; }
+
+ private:
+  const mapping::CostmapBuilder* costmap_;
+  const mapping::DrivableSurfaces* surfaces_;
+  GridAStar cells_;  // traversability rule shared with the grid planner
+};
+
+class AirMotionValidator {
+ public:
+  AirMotionValidator(const mapping::DistanceField& field, double radius);
+  bool stateValid(const core::Vec3& p) const { return field_->distance(p) >= radius_; }
+  bool motionValid(const core::Vec3& a, const core::Vec3& b) const {
+    return field_->segmentClear(a, b, radius_);
+  }
+  double radius() const { return radius_; }
+  const mapping::DistanceField& field() const { return *field_; }
+
+ private:
+  const mapping::DistanceField* field_;
+  double radius_;
+};
+
+}  // namespace morphnav::planning

@@ -1,0 +1,161 @@
+#include "planning/multimodal_astar.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <stdexcept>
+
+namespace morphnav::planning {
+namespace {
+
+using robot::LocomotionMode;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+bool acceptsGoal(GoalMode m, bool air) {
+  return m == GoalMode::kAny || (m == GoalMode::kAir) == air;
+}
+
+}  // namespace
+
+QueryGraph::QueryGraph(const Roadmap& roadmap, const MmPrmContext& ctx,
+                       const MultiModalQuery& query)
+    : roadmap_(&roadmap), ctx_(&ctx) {
+  const core::Vec3 pts[2] = {query.start, query.goal};
+  const char* names[2] = {"start", "goal"};
+  for (int k = 0; k < 2; ++k) {
+    extra_[k] = classifyPoint(ctx, pts[k]);
+    if (extra_[k].kind == NodeKind::kAir && !ctx.air->stateValid(pts[k])) {
+      throw std::invalid_argument(std::string(names[k]) +
+                                  " is neither on a drivable surface nor in free air space");
+    }
+  }
+  if (extra_[0].kind == NodeKind::kAir && query.start_mode == LocomotionMode::kGround) {
+    throw std::invalid_argument("start is not on a drivable surface but the start mode is ground");
+  }
+  if (extra_[1].kind == NodeKind::kAir && query.goal_mode == GoalMode::kGround) {
+    throw std::invalid_argument("goal is not on a drivable surface but ground mode is required");
+  }
+  const double r2 = roadmap.radius * roadmap.radius;
+  auto edgesBetween = [&](const RoadmapNode& a, const RoadmapNode& b, std::uint32_t to,
+                          std::vector<RoadmapEdge>& out) {
+    const float g = driveCost(ctx, a, b), f = flightCost(ctx, a, b);
+    if (std::isfinite(g) || std::isfinite(f)) out.push_back({to, g, f});
+  };
+  // Brute-force radius scan: O(N) per query is cheaper than building an index per query.
+  std::vector<std::pair<std::uint32_t, RoadmapEdge>> into;
+  for (std::uint32_t i = 0; i < roadmap.size(); ++i) {
+    const RoadmapNode& n = roadmap.nodes[i];
+    if ((n.position - extra_[0].position).squaredNorm() <= r2) {
+      edgesBetween(extra_[0], n, i, extra_edges_[0]);
+    }
+    if ((n.position - extra_[1].position).squaredNorm() <= r2) {
+      std::vector<RoadmapEdge> tmp;
+      edgesBetween(n, extra_[1], goalNode(), tmp);
+      for (const auto& e : tmp)
+        into.push_back({i, e});
+    }
+  }
+  if ((extra_[0].position - extra_[1].position).squaredNorm() <= r2) {
+    edgesBetween(extra_[0], extra_[1], goalNode(), extra_edges_[0]);
+  }
+  into_offsets_.assign(roadmap.size() + 1, 0);
+  for (const auto& [from, e] : into)
+    ++into_offsets_[from + 1];
+  for (std::size_t i = 0; i < roadmap.size(); ++i)
+    into_offsets_[i + 1] += into_offsets_[i];
+  into_extra_ = std::move(into);  // already sorted by `from` (scan order)
+}
+
+void QueryGraph::forEachEdge(std::uint32_t node, bool air,
+                             const std::function<void(std::uint32_t, bool, double)>& fn) const {
+  const RoadmapNode& n = this->node(node);
+  const auto& energy = *ctx_->energy;
+  // Morphing in place at a landing spot.
+  if (n.kind == NodeKind::kGround && n.landing) {
+    fn(node, !air,
+       air ? energy.transitionCost(LocomotionMode::kAir, LocomotionMode::kGround)
+           : energy.transitionCost(LocomotionMode::kGround, LocomotionMode::kAir));
+  }
+  auto visit = [&](const RoadmapEdge& e) {
+    const float c = air ? e.air_cost : e.ground_cost;
+    if (std::isfinite(c)) fn(e.to, air, c);
+  };
+  if (node < roadmap_->size()) {
+    for (const RoadmapEdge* e = roadmap_->begin(node); e != roadmap_->end(node); ++e)
+      visit(*e);
+    for (std::uint32_t k = into_offsets_[node]; k < into_offsets_[node + 1]; ++k) {
+      visit(into_extra_[k].second);
+    }
+  } else if (node == startNode()) {
+    for (const auto& e : extra_edges_[0])
+      visit(e);
+  }
+}
+
+double multiModalHeuristic(const QueryGraph& graph, const MultiModalQuery& query,
+                           std::uint32_t node, bool air) {
+  const auto& energy = *graph.context().energy;
+  double h = energy.heuristic(graph.node(node).position, graph.node(graph.goalNode()).position);
+  // A required final mode costs one morph from the other mode.
+  if (query.goal_mode == GoalMode::kGround && air) {
+    h += energy.transitionCost(LocomotionMode::kAir, LocomotionMode::kGround);
+  } else if (query.goal_mode == GoalMode::kAir && !air) {
+    h += energy.transitionCost(LocomotionMode::kGround, LocomotionMode::kAir);
+  }
+  return h;
+}
+
+MultiModalSearch searchMultiModal(const QueryGraph& graph, const MultiModalQuery& query,
+                                  bool use_heuristic) {
+  const std::size_t n_states = graph.nodeCount() * 2;
+  std::vector<double> g(n_states, kInf);
+  std::vector<std::uint32_t> parent(n_states, std::numeric_limits<std::uint32_t>::max());
+  std::vector<char> closed(n_states, 0);
+  using Item = std::pair<double, std::uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  auto h = [&](std::uint32_t state) {
+    return use_heuristic ? multiModalHeuristic(graph, query, state / 2, state % 2) : 0.0;
+  };
+  const std::uint32_t start =
+      graph.startNode() * 2 + (query.start_mode == LocomotionMode::kAir ? 1 : 0);
+  g[start] = 0.0;
+  open.push({h(start), start});
+  MultiModalSearch out;
+  std::uint32_t goal_state = 0;
+  while (!open.empty()) {
+    const auto [f, s] = open.top();
+    open.pop();
+    if (closed[s]) continue;
+    closed[s] = 1;
+    ++out.expansions;
+    const std::uint32_t node = s / 2;
+    const bool air = s % 2;
+    if (node == graph.goalNode() && acceptsGoal(query.goal_mode, air)) {
+      out.found = true;
+      goal_state = s;
+      break;
+    }
+    graph.forEachEdge(node, air, [&](std::uint32_t to, bool to_air, double cost) {
+      const std::uint32_t t = to * 2 + (to_air ? 1 : 0);
+      if (closed[t]) return;
+      const double ng = g[s] + cost;
+      if (ng < g[t]) {
+        g[t] = ng;
+        parent[t] = s;
+        open.push({ng + h(t), t});
+      }
+    });
+  }
+  if (!out.found) return out;
+  out.cost = g[goal_state];
+  for (std::uint32_t s = goal_state; s != std::numeric_limits<std::uint32_t>::max();
+       s = parent[s]) {
+    out.states.push_back({s / 2, s % 2 != 0});
+  }
+  std::reverse(out.states.begin(), out.states.end());
+  return out;
+}
+
+}  // namespace morphnav::planning

@@ -1,0 +1,77 @@
+#pragma once
+// Multi-modal A* over the MM-PRM (Sihite et al., Sec. III-B-2): states are (node, mode); at a
+// ground node that is a landing spot the robot may morph (cost C_t of that direction, counted
+// in N_t); ground edges cost C_g, flying edges C_f. f = g + h with the energy model's
+// admissible and consistent heuristic (robot::EnergyModel::heuristic, the corrected form of
+// the paper's drive-straight + fly-vertically bound), plus one morph when the goal's required
+// mode differs from the state's.
+
+#include <functional>
+#include <memory>
+#include <optional>
+
+#include "planning/mm_prm.hpp"
+#include "planning/multimodal_plan.hpp"
+
+namespace morphnav::planning {
+
+enum class GoalMode { kAny, kGround, kAir };
+
+struct MultiModalQuery {
+  core::Vec3 start = core::Vec3::Zero();
+  robot::LocomotionMode start_mode = robot::LocomotionMode::kGround;
+  core::Vec3 goal = core::Vec3::Zero();
+  GoalMode goal_mode = GoalMode::kAny;
+};
+
+/// The roadmap plus a query's start and goal nodes, connected within the radius.
+class QueryGraph {
+ public:
+  /// Throws std::invalid_argument naming the problem when start or goal is not a valid state.
+  QueryGraph(const Roadmap& roadmap, const MmPrmContext& ctx, const MultiModalQuery& query);
+
+  std::size_t nodeCount() const { return roadmap_->size() + 2; }
+  std::uint32_t startNode() const { return static_cast<std::uint32_t>(roadmap_->size()); }
+  std::uint32_t goalNode() const { return static_cast<std::uint32_t>(roadmap_->size() + 1); }
+  const RoadmapNode& node(std::uint32_t i) const {
+    return i < roadmap_->size() ? roadmap_->nodes[i] : extra_[i - roadmap_->size()];
+  }
+  /// Calls fn(to_node, to_mode_is_air, cost) for every transition out of (node, mode).
+  void forEachEdge(std::uint32_t node, bool air,
+                   const std::function<void(std::uint32_t, bool, double)>& fn) const;
+  const MmPrmContext& context() const { return *ctx_; }
+
+ private:
+  const Roadmap* roadmap_;
+  const MmPrmContext* ctx_;
+  RoadmapNode extra_[2];
+  std::vector<RoadmapEdge> extra_edges_[2];                        // out of start / goal
+  std::vector<std::pair<std::uint32_t, RoadmapEdge>> into_extra_;  // roadmap node -> start/goal
+  std::vector<std::uint32_t> into_offsets_;  // CSR over into_extra_ by roadmap node
+};
+
+struct MultiModalSearch {
+  bool found = false;
+  double cost = 0.0;
+  std::vector<std::pair<std::uint32_t, bool>> states;  ///< (node, air) from start to goal
+  std::size_t expansions = 0;
+};
+
+/// A* from (start, start_mode) to the goal node in an accepted mode. `use_heuristic` = false
+/// gives Dijkstra (for tests and the oracle comparison).
+MultiModalSearch searchMultiModal(const QueryGraph& graph, const MultiModalQuery& query,
+                                  bool use_heuristic = true);
+
+/// The heuristic of a state, as the search uses it.
+double multiModalHeuristic(const QueryGraph& graph, const MultiModalQuery& query,
+                           std::uint32_t node, bool air);
+
+/// Turns a search result into segments; with `smooth`, shortcuts inside each drive or flight
+/// segment that stay valid and do not cost more.
+MultiModalPlan extractPlan(const QueryGraph& graph, const MultiModalSearch& search, bool smooth);
+
+/// Plans one query end to end (graph, search, extraction); infeasible plans carry the reason.
+MultiModalPlan planMultiModal(const Roadmap& roadmap, const MmPrmContext& ctx,
+                              const MultiModalQuery& query, bool smooth = true);
+
+}  // namespace morphnav::planning

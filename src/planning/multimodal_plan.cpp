@@ -1,0 +1,36 @@
+#include "planning/multimodal_plan.hpp"
+
+namespace morphnav::planning {
+
+std::string_view segmentModeWord(SegmentMode m) {
+  switch (m) {
+    case SegmentMode::kGround:
+      return "ground";
+    case SegmentMode::kAir:
+      return "air";
+    case SegmentMode::kTransition:
+      return "transition";
+  }
+  return "unknown";
+}
+
+void MultiModalPlan::computeTotals() {
+  energy_ground_j = energy_air_j = energy_transition_j = 0.0;
+  transitions = 0;
+  for (const auto& s : segments) {
+    switch (s.mode) {
+      case SegmentMode::kGround:
+        energy_ground_j += s.energy_j;
+        break;
+      case SegmentMode::kAir:
+        energy_air_j += s.energy_j;
+        break;
+      case SegmentMode::kTransition:
+        energy_transition_j += s.energy_j;
+        ++transitions;
+        break;
+    }
+  }
+}
+
+}  // namespace morphnav::planning

@@ -1,0 +1,49 @@
+#include "planning/multimodal_planner.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+namespace morphnav::planning {
+namespace {
+const mapping::DrivableSurfaces& surfacesOf(const mapping::ScenarioMaps& maps) {
+  if (!maps.surfaces) throw std::invalid_argument("MultiModalPlanner needs drivable surfaces");
+  return *maps.surfaces;
+}
+const mapping::DistanceField& fieldOf(const mapping::ScenarioMaps& maps) {
+  if (!maps.distance_field) throw std::invalid_argument("MultiModalPlanner needs a distance field");
+  return *maps.distance_field;
+}
+}  // namespace
+
+MultiModalPlanner::MultiModalPlanner(const world::Scenario& scenario,
+                                     const mapping::ScenarioMaps& maps, const MmPrmParams& params)
+    : energy_(scenario.robot),
+      ground_(maps.costmap, surfacesOf(maps)),
+      air_(fieldOf(maps), scenario.robot.uas.circumscribedRadius()),
+      params_(params) {
+  ctx_.ground = &ground_;
+  ctx_.air = &air_;
+  ctx_.energy = &energy_;
+  ctx_.bounds = scenario.world.bounds();
+  ctx_.ground_height = scenario.world.groundHeight();
+}
+
+double MultiModalPlanner::build() {
+  const auto t0 = std::chrono::steady_clock::now();
+  roadmap_ = buildMmPrm(ctx_, params_);
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+MultiModalPlan MultiModalPlanner::plan(const MultiModalQuery& query, bool smooth) const {
+  return planMultiModal(roadmap_, ctx_, query, smooth);
+}
+
+std::size_t MultiModalPlanner::repair(const core::Aabb& region) {
+  return repairRoadmap(ctx_, roadmap_, region, params_);
+}
+
+void MultiModalPlanner::load(const std::filesystem::path& path) {
+  roadmap_ = Roadmap::load(path);
+}
+
+}  // namespace morphnav::planning

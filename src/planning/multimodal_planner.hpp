@@ -1,0 +1,43 @@
+#pragma once
+// Facade over the MM-PRM for a scenario's map stack: owns the validators, the energy model and
+// the roadmap, answers queries, and repairs or reloads the roadmap. Nav2-style: the algorithm
+// cores (mm_prm, multimodal_astar) stay free of this wiring.
+
+#include <filesystem>
+#include <memory>
+
+#include "mapping/scenario_maps.hpp"
+#include "planning/multimodal_astar.hpp"
+
+namespace morphnav::planning {
+
+class MultiModalPlanner {
+ public:
+  /// `maps` must outlive the planner and contain surfaces and a distance field.
+  MultiModalPlanner(const world::Scenario& scenario, const mapping::ScenarioMaps& maps,
+                    const MmPrmParams& params = {});
+
+  /// Builds the roadmap (replacing any). Returns the build time in ms.
+  double build();
+  MultiModalPlan plan(const MultiModalQuery& query, bool smooth = true) const;
+  /// After the maps changed inside `region` (maps rebuilt/updated in place by the caller).
+  std::size_t repair(const core::Aabb& region);
+  void save(const std::filesystem::path& path) const { roadmap_.save(path); }
+  /// Loads a roadmap saved for the same world; throws RoadmapFileError.
+  void load(const std::filesystem::path& path);
+
+  const Roadmap& roadmap() const { return roadmap_; }
+  const MmPrmContext& context() const { return ctx_; }
+  const robot::EnergyModel& energy() const { return energy_; }
+  const MmPrmParams& params() const { return params_; }
+
+ private:
+  robot::EnergyModel energy_;
+  GroundMotionValidator ground_;
+  AirMotionValidator air_;
+  MmPrmContext ctx_;
+  MmPrmParams params_;
+  Roadmap roadmap_;
+};
+
+}  // namespace morphnav::planning

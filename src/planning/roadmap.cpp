@@ -1,0 +1,142 @@
+#include "planning/roadmap.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+
+namespace morphnav::planning {
+namespace {
+
+constexpr char kMagic[4] = {'M', 'N', 'R', 'M'};
+constexpr std::uint32_t kVersion = 1;
+
+template <typename T>
+void put(std::ofstream& out, const T& v) {
+  out.write(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+
+template <typename T>
+T get(std::ifstream& in, const std::filesystem::path& path, const char* what) {
+  T v{};
+  if (!in.read(reinterpret_cast<char*>(&v), sizeof(T))) {
+    throw RoadmapFileError(path.string() + ": truncated file (while reading " + what + ")");
+  }
+  return v;
+}
+
+}  // namespace
+
+std::size_t Roadmap::countNodes(NodeKind kind) const {
+  return static_cast<std::size_t>(std::count_if(
+      nodes.begin(), nodes.end(), [&](const RoadmapNode& n) { return n.kind == kind; }));
+}
+
+std::size_t Roadmap::countEdges(bool ground_mode) const {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    for (const RoadmapEdge* e = begin(i); e != end(i); ++e) {
+      if (e->to > i && std::isfinite(ground_mode ? e->ground_cost : e->air_cost)) ++n;
+    }
+  }
+  return n;
+}
+
+void Roadmap::setEdges(std::vector<std::pair<std::uint32_t, RoadmapEdge>> directed) {
+  std::sort(directed.begin(), directed.end(), [](const auto& a, const auto& b) {
+    return a.first != b.first ? a.first < b.first : a.second.to < b.second.to;
+  });
+  offsets.assign(nodes.size() + 1, 0);
+  edges.clear();
+  edges.reserve(directed.size());
+  for (const auto& [from, e] : directed) {
+    ++offsets[from + 1];
+    edges.push_back(e);
+  }
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    offsets[i + 1] += offsets[i];
+}
+
+void Roadmap::save(const std::filesystem::path& path) const {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw RoadmapFileError(path.string() + ": cannot write");
+  out.write(kMagic, 4);
+  put(out, kVersion);
+  put(out, radius);
+  put(out, static_cast<std::uint64_t>(nodes.size()));
+  put(out, static_cast<std::uint64_t>(edges.size()));
+  for (const auto& n : nodes) {
+    put(out, n.position.x());
+    put(out, n.position.y());
+    put(out, n.position.z());
+    put(out, static_cast<std::uint8_t>(n.kind));
+    put(out, n.surface);
+    put(out, static_cast<std::uint8_t>(n.landing));
+  }
+  for (std::uint32_t o : offsets)
+    put(out, o);
+  for (const auto& e : edges) {
+    put(out, e.to);
+    put(out, e.ground_cost);
+    put(out, e.air_cost);
+  }
+  if (!out) throw RoadmapFileError(path.string() + ": write error");
+}
+
+Roadmap Roadmap::load(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw RoadmapFileError(path.string() + ": cannot open");
+  char magic[4] = {};
+  if (!in.read(magic, 4) || std::memcmp(magic, kMagic, 4) != 0) {
+    throw RoadmapFileError(path.string() + ": not a morphnav roadmap (bad magic)");
+  }
+  const auto version = get<std::uint32_t>(in, path, "version");
+  if (version != kVersion) {
+    throw RoadmapFileError(path.string() + ": unsupported roadmap version " +
+                           std::to_string(version));
+  }
+  Roadmap r;
+  r.radius = get<double>(in, path, "radius");
+  const auto n_nodes = get<std::uint64_t>(in, path, "node count");
+  const auto n_edges = get<std::uint64_t>(in, path, "edge count");
+  // Bound the counts by the file size before allocating anything.
+  const auto size = std::filesystem::file_size(path);
+  const std::uint64_t need = 4 + 4 + 8 + 16 + n_nodes * 30 + (n_nodes + 1) * 4 + n_edges * 12;
+  if (!std::isfinite(r.radius) || r.radius < 0 || n_nodes > (1u << 26) || n_edges > (1ull << 32) ||
+      need != size) {
+    throw RoadmapFileError(path.string() + ": corrupt header (counts do not match the file size)");
+  }
+  r.nodes.resize(n_nodes);
+  for (auto& n : r.nodes) {
+    const double x = get<double>(in, path, "node"), y = get<double>(in, path, "node"),
+                 z = get<double>(in, path, "node");
+    const auto kind = get<std::uint8_t>(in, path, "node kind");
+    n.surface = get<std::int32_t>(in, path, "node surface");
+    n.landing = get<std::uint8_t>(in, path, "node flags") != 0;
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z) || kind > 1) {
+      throw RoadmapFileError(path.string() + ": corrupt node record");
+    }
+    n.position = {x, y, z};
+    n.kind = static_cast<NodeKind>(kind);
+  }
+  r.offsets.resize(n_nodes + 1);
+  for (auto& o : r.offsets)
+    o = get<std::uint32_t>(in, path, "offsets");
+  if (r.offsets.front() != 0 || r.offsets.back() != n_edges ||
+      !std::is_sorted(r.offsets.begin(), r.offsets.end())) {
+    throw RoadmapFileError(path.string() + ": corrupt adjacency offsets");
+  }
+  r.edges.resize(n_edges);
+  for (auto& e : r.edges) {
+    e.to = get<std::uint32_t>(in, path, "edge");
+    e.ground_cost = get<float>(in, path, "edge");
+    e.air_cost = get<float>(in, path, "edge");
+    if (e.to >= n_nodes || std::isnan(e.ground_cost) || std::isnan(e.air_cost) ||
+        e.ground_cost < 0 || e.air_cost < 0) {
+      throw RoadmapFileError(path.string() + ": corrupt edge record");
+    }
+  }
+  return r;
+}
+
+}  // namespace morphnav::planning

@@ -1,0 +1,64 @@
+#pragma once
+// The multi-modal roadmap (MM-PRM graph): ground nodes on drivable surfaces, air nodes in free
+// space, and for every pair within the connection radius the energy cost of driving and of
+// flying between them (infinity where that mode's motion is invalid). Stored as CSR adjacency
+// with directed costs (flying up costs more than flying down).
+
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "core/geometry.hpp"
+
+namespace morphnav::planning {
+
+inline constexpr float kNoEdge = std::numeric_limits<float>::infinity();
+
+enum class NodeKind : std::uint8_t { kGround = 0, kAir = 1 };
+
+struct RoadmapNode {
+  core::Vec3 position = core::Vec3::Zero();  ///< ground nodes: z = surface height
+  NodeKind kind = NodeKind::kAir;
+  std::int32_t surface = -1;  ///< drivable-surface id for ground nodes
+  bool landing = false;       ///< ground node where the UAS may land / take off
+};
+
+struct RoadmapEdge {
+  std::uint32_t to = 0;
+  float ground_cost = kNoEdge;  ///< C_g from the source node to `to` (J)
+  float air_cost = kNoEdge;     ///< C_f from the source node to `to` (J), incl. take-off / landing
+};
+
+/// A roadmap file could not be read (names the file and the reason).
+class RoadmapFileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Roadmap {
+ public:
+  std::vector<RoadmapNode> nodes;
+  /// CSR: edges of node i are edges[offsets[i] .. offsets[i+1]).
+  std::vector<std::uint32_t> offsets{0};
+  std::vector<RoadmapEdge> edges;
+  double radius = 0.0;  ///< connection radius R the roadmap was built with
+
+  std::size_t size() const { return nodes.size(); }
+  std::size_t countNodes(NodeKind kind) const;
+  /// Number of undirected neighbour pairs with a valid edge in that mode.
+  std::size_t countEdges(bool ground_mode) const;
+  const RoadmapEdge* begin(std::size_t i) const { return edges.data() + offsets[i]; }
+  const RoadmapEdge* end(std::size_t i) const { return edges.data() + offsets[i + 1]; }
+
+  /// Builds the CSR arrays from directed (from, edge) pairs; sorts for determinism.
+  void setEdges(std::vector<std::pair<std::uint32_t, RoadmapEdge>> directed);
+
+  /// Binary file (magic "MNRM", version 1, little-endian). load() validates every field and
+  /// throws RoadmapFileError for truncated, corrupt or foreign files.
+  void save(const std::filesystem::path& path) const;
+  static Roadmap load(const std::filesystem::path& path);
+};
+
+}  // namespace morphnav::planning
