@@ -1,5 +1,6 @@
 #include "planning/motion_validity.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "planning/grid_path_smoother.hpp"
@@ -20,7 +21,10 @@ int GroundMotionValidator::surfaceOf(const core::Vec3& p) const {
 bool GroundMotionValidator::motionValid(const core::Vec3& a, const core::Vec3& b) const {
   const int sa = surfaceOf(a);
   if (sa < 0 || sa != surfaceOf(b)) return false;
-  return std::isfinite(segmentCost(cells_, costmap_->costmap(), a.head<2>(), b.head<2>()));
+  // Traverse from the same end in both directions (exact corner cases are order-dependent).
+  const bool swap = std::lexicographical_compare(b.data(), b.data() + 2, a.data(), a.data() + 2);
+  const core::Vec2 p = swap ? b.head<2>() : a.head<2>(), q = swap ? a.head<2>() : b.head<2>();
+  return std::isfinite(segmentCost(cells_, costmap_->costmap(), p, q));
 }
 
 double GroundMotionValidator::obstacleDistance(const core::Vec3& p) const {

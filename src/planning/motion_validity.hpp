@@ -9,6 +9,8 @@
 //   landing spot: a ground point where the UAS can land and take off vertically: on a surface,
 //           and at least the UAS radius from any obstacle of the costmap's height band.
 
+#include <algorithm>
+
 #include "core/geometry.hpp"
 #include "mapping/costmap_builder.hpp"
 #include "mapping/distance_field.hpp"
@@ -40,8 +42,11 @@ class AirMotionValidator {
  public:
   AirMotionValidator(const mapping::DistanceField& field, double radius);
   bool stateValid(const core::Vec3& p) const { return field_->distance(p) >= radius_; }
+  /// Symmetric: sphere tracing samples depend on the direction, so both directions trace the
+  /// segment from the same end (otherwise a->b and b->a could disagree near the threshold).
   bool motionValid(const core::Vec3& a, const core::Vec3& b) const {
-    return field_->segmentClear(a, b, radius_);
+    const bool swap = std::lexicographical_compare(b.data(), b.data() + 3, a.data(), a.data() + 3);
+    return swap ? field_->segmentClear(b, a, radius_) : field_->segmentClear(a, b, radius_);
   }
   double radius() const { return radius_; }
   const mapping::DistanceField& field() const { return *field_; }

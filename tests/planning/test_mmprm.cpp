@@ -1,0 +1,301 @@
+// MM-PRM and multi-modal A*: exactness against Dijkstra on the same (node, mode) graph, the
+// heuristic against exact costs-to-go, the paper's behaviours on the shipped scenarios, and
+// roadmap persistence and repair.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <queue>
+#include <random>
+
+#include "mmprm_fixture.hpp"
+
+using namespace morphnav;
+using planning::GoalMode;
+using planning::MultiModalQuery;
+using planning::SegmentMode;
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Textbook Dijkstra over the query graph's states (node * 2 + air), independent of the A* code.
+std::vector<double> dijkstraFrom(const planning::QueryGraph& g, std::uint32_t start_state) {
+  std::vector<double> d(g.nodeCount() * 2, kInf);
+  using Item = std::pair<double, std::uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> pq;
+  d[start_state] = 0;
+  pq.push({0, start_state});
+  while (!pq.empty()) {
+    auto [du, u] = pq.top();
+    pq.pop();
+    if (du > d[u]) continue;
+    g.forEachEdge(u / 2, u % 2, [&](std::uint32_t to, bool air, double c) {
+      const std::uint32_t v = to * 2 + air;
+      if (du + c < d[v]) {
+        d[v] = du + c;
+        pq.push({d[v], v});
+      }
+    });
+  }
+  return d;
+}
+
+// Exact cost-to-go to the goal node (either mode) for every state: Dijkstra on reversed edges.
+std::vector<double> costToGo(const planning::QueryGraph& g) {
+  const std::size_t n = g.nodeCount() * 2;
+  std::vector<std::vector<std::pair<std::uint32_t, double>>> rev(n);
+  for (std::uint32_t s = 0; s < n; ++s) {
+    g.forEachEdge(s / 2, s % 2, [&](std::uint32_t to, bool air, double c) {
+      rev[to * 2 + air].push_back({s, c});
+    });
+  }
+  std::vector<double> d(n, kInf);
+  using Item = std::pair<double, std::uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> pq;
+  for (std::uint32_t s : {g.goalNode() * 2, g.goalNode() * 2 + 1}) {
+    d[s] = 0;
+    pq.push({0, s});
+  }
+  while (!pq.empty()) {
+    auto [du, u] = pq.top();
+    pq.pop();
+    if (du > d[u]) continue;
+    for (auto [v, c] : rev[u]) {
+      if (du + c < d[v]) {
+        d[v] = du + c;
+        pq.push({d[v], v});
+      }
+    }
+  }
+  return d;
+}
+
+std::string randomWorldYaml(std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.5, 1.5), s(0.3, 1.0), h(0.3, 1.6), yaw(0, 3.14);
+  std::ostringstream y;
+  y << "scenario: {name: random_" << seed << ", robot: m4}\n"
+    << "world:\n  bounds_m: {min: [-3, -3, 0], max: [3, 3, 3]}\n  ground_height_m: 0.0\n"
+    << "  obstacles:\n";
+  // A wall across the middle with a random height, plus clutter.
+  y << "    - {name: wall, center_m: [0.0, " << u(rng) * 0.3 << "], size_m: [6.0, 0.1, "
+    << 0.6 + 0.2 * (seed % 5) << "]}\n";
+  for (int i = 0; i < 4; ++i) {
+    y << "    - {name: box" << i << ", center_m: [" << u(rng) << ", " << u(rng) << "], size_m: ["
+      << s(rng) << ", " << s(rng) << ", " << h(rng) << "], yaw_rad: " << yaw(rng) << "}\n";
+  }
+  if (seed % 3 == 0) {
+    y << "  platforms:\n    - {name: top, center_m: [" << u(rng) * 0.5
+      << ", 1.8], size_m: [1.8, 1.6, " << 0.8 + 0.1 * (seed % 4) << "]}\n";
+  }
+  y << "start: {position_m: [-2.4, -2.4], yaw_rad: 0.0}\n"
+    << "goals:\n  - {name: g, position_m: [2.4, 2.4]}\n"
+    << "mapping: {resolution_m: 0.1}\n";
+  return y.str();
+}
+
+}  // namespace
+
+TEST(MultiModalAStar, EqualsDijkstraAndHeuristicBoundsCostToGo) {
+  int solved = 0, checked_states = 0;
+  for (std::uint32_t seed = 1; seed <= 100; ++seed) {
+    const auto w = testutil::MmPrmWorld::fromYaml(randomWorldYaml(seed));
+    planning::MmPrmParams p;
+    p.ground_nodes = 120;
+    p.air_nodes = 180;
+    p.radius = 1.4;
+    p.seed = seed;
+    const auto roadmap = planning::buildMmPrm(w->ctx, p);
+    MultiModalQuery q;
+    q.start = w->sc.start.position;
+    q.goal = w->sc.goals.front().position;
+    const planning::QueryGraph graph(roadmap, w->ctx, q);
+    const auto astar = planning::searchMultiModal(graph, q, true);
+    const auto dist = dijkstraFrom(graph, graph.startNode() * 2);
+    const double ref = std::min(dist[graph.goalNode() * 2], dist[graph.goalNode() * 2 + 1]);
+    ASSERT_EQ(astar.found, std::isfinite(ref)) << "seed " << seed;
+    if (astar.found) {
+      ++solved;
+      EXPECT_NEAR(astar.cost, ref, 1e-6 * ref) << "seed " << seed;
+    }
+    const auto h_star = costToGo(graph);
+    for (std::uint32_t s = 0; s < h_star.size(); ++s) {
+      if (!std::isfinite(h_star[s])) continue;
+      ++checked_states;
+      EXPECT_LE(planning::multiModalHeuristic(graph, q, s / 2, s % 2),
+                h_star[s] * (1 + 1e-6) + 1e-6)
+          << "seed " << seed << " state " << s;
+    }
+  }
+  EXPECT_GT(solved, 60);
+  EXPECT_GT(checked_states, 10000);
+}
+
+TEST(MmPrmBehaviour, OpenFieldNeverFlies) {
+  const auto w = testutil::MmPrmWorld::builtin("open_field");
+  const auto roadmap = planning::buildMmPrm(w->ctx, {});
+  core::Vec3 from = w->sc.start.position;
+  for (const auto& goal : w->sc.goals) {
+    MultiModalQuery q;
+    q.start = from;
+    q.goal = goal.position;
+    const auto plan = planning::planMultiModal(roadmap, w->ctx, q);
+    ASSERT_TRUE(plan.feasible) << goal.name << ": " << plan.reason;
+    EXPECT_EQ(plan.transitions, 0) << goal.name;
+    EXPECT_EQ(plan.energy_air_j, 0.0) << goal.name;
+    from = goal.position;
+  }
+}
+
+TEST(MmPrmBehaviour, CastArenaTakesOffNearTheWallAndLandsInside) {
+  const auto w = testutil::MmPrmWorld::builtin("cast_arena");
+  const auto roadmap = planning::buildMmPrm(w->ctx, {});
+  MultiModalQuery q;
+  q.start = w->sc.goals[0].position;  // waypoint 1, outside
+  q.goal = w->sc.goals[1].position;   // waypoint 2, inside the enclosure
+  const auto plan = planning::planMultiModal(roadmap, w->ctx, q);
+  ASSERT_TRUE(plan.feasible) << plan.reason;
+  EXPECT_EQ(plan.transitions, 1);  // morph to UAS; the goal may be held landed
+  // Drive first, then morph, then one flight.
+  ASSERT_GE(plan.segments.size(), 3u);
+  EXPECT_EQ(plan.segments[0].mode, SegmentMode::kGround);
+  const auto& flight = plan.segments.back();
+  ASSERT_EQ(flight.mode, SegmentMode::kAir);
+  const core::Vec3 takeoff = flight.waypoints.front(), landing = flight.waypoints.back();
+  // Take-off outside the enclosure (x in [0.5, 4], |y| < 1.75 inside), within 1.5 m of it.
+  const bool takeoff_inside =
+      takeoff.x() > 0.4 && takeoff.x() < 4.1 && std::abs(takeoff.y()) < 1.85;
+  EXPECT_FALSE(takeoff_inside);
+  const double to_wall_x = std::max({0.4 - takeoff.x(), takeoff.x() - 4.1, 0.0});
+  const double to_wall_y = std::max(std::abs(takeoff.y()) - 1.85, 0.0);
+  EXPECT_LT(std::hypot(to_wall_x, to_wall_y), 1.5) << takeoff.transpose();
+  EXPECT_LT((landing - q.goal).norm(), 0.05);
+  // Not a flight all the way: the drive covers a good part of the distance.
+  EXPECT_GT(plan.segments[0].length_m, 2.0);
+  double max_z = 0.0;
+  for (const auto& p : flight.waypoints)
+    max_z = std::max(max_z, p.z());
+  EXPECT_GT(max_z, 1.0 + w->air->radius());  // over the 1 m wall with the UAS sphere
+}
+
+TEST(MmPrmBehaviour, PlatformGoalIsReachedByLandingOnTop) {
+  const auto w = testutil::MmPrmWorld::builtin("platform");
+  const auto roadmap = planning::buildMmPrm(w->ctx, {});
+  MultiModalQuery q;
+  q.start = w->sc.goals[0].position;
+  q.goal = w->sc.goals[1].position;
+  ASSERT_NEAR(q.goal.z(), 1.2, 0.06);
+  const auto plan = planning::planMultiModal(roadmap, w->ctx, q);
+  ASSERT_TRUE(plan.feasible) << plan.reason;
+  const auto& last_air = [&]() -> const planning::PlanSegment& {
+    for (auto it = plan.segments.rbegin(); it != plan.segments.rend(); ++it) {
+      if (it->mode == SegmentMode::kAir) return *it;
+    }
+    throw std::runtime_error("no flight");
+  }();
+  EXPECT_NEAR(last_air.waypoints.back().z(), 1.2, 0.06);
+  // From the top, the third goal is reachable by driving on the platform.
+  MultiModalQuery q2;
+  q2.start = q.goal;
+  q2.goal = w->sc.goals[2].position;
+  const auto plan2 = planning::planMultiModal(roadmap, w->ctx, q2);
+  ASSERT_TRUE(plan2.feasible) << plan2.reason;
+  EXPECT_EQ(plan2.energy_air_j, 0.0);
+}
+
+TEST(MmPrmBehaviour, GapDetourFlipsWithHoverPower) {
+  auto flies = [](double hover_power_w) {
+    auto sc = world::loadBuiltinScenario("gap_detour");
+    sc.robot.power.hover_power_w = hover_power_w;
+    testutil::MmPrmWorld w(std::move(sc));
+    const auto roadmap = planning::buildMmPrm(w.ctx, {});
+    MultiModalQuery q;
+    q.start = w.sc.start.position;
+    q.goal = w.sc.goals.front().position;
+    const auto plan = planning::planMultiModal(roadmap, w.ctx, q);
+    EXPECT_TRUE(plan.feasible) << plan.reason;
+    return plan.energy_air_j > 0.0;
+  };
+  EXPECT_FALSE(flies(1139.3));  // the derived M4 hover power: the long detour is cheaper
+  EXPECT_TRUE(flies(120.0));    // a (hypothetical) efficient flyer hops the wall
+}
+
+TEST(Roadmap, SaveLoadRoundTripAndCorruptFiles) {
+  const auto w = testutil::MmPrmWorld::builtin("cast_arena");
+  planning::MmPrmParams p;
+  p.ground_nodes = 300;
+  p.air_nodes = 300;
+  const auto r = planning::buildMmPrm(w->ctx, p);
+  const auto dir = std::filesystem::temp_directory_path() / "morphnav_roadmap_test";
+  std::filesystem::create_directories(dir);
+  r.save(dir / "r.bin");
+  const auto l = planning::Roadmap::load(dir / "r.bin");
+  ASSERT_EQ(l.nodes.size(), r.nodes.size());
+  ASSERT_EQ(l.edges.size(), r.edges.size());
+  EXPECT_EQ(l.offsets, r.offsets);
+  for (std::size_t i = 0; i < r.edges.size(); ++i) {
+    EXPECT_EQ(l.edges[i].to, r.edges[i].to);
+    EXPECT_EQ(l.edges[i].air_cost, r.edges[i].air_cost);
+  }
+  // Truncated, foreign and corrupted files are rejected with a reason.
+  std::filesystem::resize_file(dir / "r.bin", std::filesystem::file_size(dir / "r.bin") / 2);
+  EXPECT_THROW(planning::Roadmap::load(dir / "r.bin"), planning::RoadmapFileError);
+  std::ofstream(dir / "foreign.bin") << "not a roadmap at all";
+  EXPECT_THROW(planning::Roadmap::load(dir / "foreign.bin"), planning::RoadmapFileError);
+  EXPECT_THROW(planning::Roadmap::load(dir / "missing.bin"), planning::RoadmapFileError);
+}
+
+TEST(Roadmap, DeterministicForASeed) {
+  const auto w = testutil::MmPrmWorld::builtin("platform");
+  planning::MmPrmParams p;
+  p.ground_nodes = 200;
+  p.air_nodes = 200;
+  const auto a = planning::buildMmPrm(w->ctx, p);
+  p.threads = 1;
+  const auto b = planning::buildMmPrm(w->ctx, p);
+  ASSERT_EQ(a.edges.size(), b.edges.size());
+  for (std::size_t i = 0; i < a.nodes.size(); ++i)
+    EXPECT_EQ(a.nodes[i].position, b.nodes[i].position);
+  for (std::size_t i = 0; i < a.edges.size(); ++i)
+    EXPECT_EQ(a.edges[i].to, b.edges[i].to);
+}
+
+TEST(Roadmap, RepairAfterAMapChangeLeavesNoStaleEdges) {
+  const auto before = testutil::MmPrmWorld::builtin("cast_arena");
+  planning::MmPrmParams p;
+  p.ground_nodes = 800;
+  p.air_nodes = 800;
+  auto roadmap = planning::buildMmPrm(before->ctx, p);
+  // A new 2 m tall box appears outside the enclosure.
+  auto sc = world::loadBuiltinScenario("cast_arena");
+  const core::Aabb box{core::Vec3(-3.0, -0.5, 0.0), core::Vec3(-2.0, 0.5, 2.0)};
+  auto solids = sc.world.solids();
+  solids.push_back(world::Solid::box(box.center(), box.size()));
+  sc.world = world::World(sc.world.bounds(), sc.world.groundHeight(), solids);
+  testutil::MmPrmWorld after(std::move(sc));
+  core::Aabb region = box;
+  region.min -= core::Vec3::Constant(0.6);
+  region.max += core::Vec3::Constant(0.6);
+  const std::size_t resampled = planning::repairRoadmap(after.ctx, roadmap, region, p);
+  EXPECT_GT(resampled, 0u);
+  // Every stored edge agrees with a fresh validation on the new maps.
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < roadmap.size(); ++i) {
+    const auto& a = roadmap.nodes[i];
+    for (const auto* e = roadmap.begin(i); e != roadmap.end(i); ++e) {
+      const auto& b = roadmap.nodes[e->to];
+      EXPECT_EQ(std::isfinite(e->air_cost), std::isfinite(planning::flightCost(after.ctx, a, b)))
+          << a.position.transpose() << " (" << int(a.kind) << a.landing << ") -> "
+          << b.position.transpose() << " (" << int(b.kind) << b.landing << ")";
+      EXPECT_EQ(std::isfinite(e->ground_cost), std::isfinite(planning::driveCost(after.ctx, a, b)));
+      ++checked;
+    }
+    if (a.kind == planning::NodeKind::kAir) {
+      EXPECT_TRUE(after.air->stateValid(a.position));
+    }
+  }
+  EXPECT_GT(checked, 10000u);
+}
