@@ -6,6 +6,13 @@ function(morphnav_target_options target)
   endif()
 endfunction()
 
+# libFuzzer builds: every library gets coverage instrumentation (the fuzz targets add the
+# fuzzer runtime themselves), otherwise the fuzzer is blind to the code under test.
+if(MORPHNAV_BUILD_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 if(MORPHNAV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
