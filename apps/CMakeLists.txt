@@ -11,3 +11,5 @@ target_include_directories(morphnav PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJEC
                                              ${PROJECT_SOURCE_DIR}/tests/planning)
 target_sources(morphnav PRIVATE cmd_map.cpp cmd_plan_ground.cpp cmd_plan.cpp)
 target_link_libraries(morphnav PRIVATE morphnav::mapping)
+target_sources(morphnav PRIVATE cmd_sim.cpp cmd_demo.cpp)
+target_link_libraries(morphnav PRIVATE morphnav::mission)

@@ -11,5 +11,7 @@ void registerMapCommand(CLI::App& app, int& exit_code);
 void registerBenchCommand(CLI::App& app, int& exit_code);
 void registerPlanGroundCommand(CLI::App& app, int& exit_code);
 void registerPlanCommand(CLI::App& app, int& exit_code);
+void registerSimCommand(CLI::App& app, int& exit_code);
+void registerDemoCommand(CLI::App& app, int& exit_code);
 
 }  // namespace morphnav::cli

@@ -24,6 +24,8 @@ int runMain(int argc, char** argv) {
   cli::registerBenchCommand(app, exit_code);
   cli::registerPlanGroundCommand(app, exit_code);
   cli::registerPlanCommand(app, exit_code);
+  cli::registerSimCommand(app, exit_code);
+  cli::registerDemoCommand(app, exit_code);
 
   app.parse_complete_callback([&] {
     if (!core::setLogLevel(log_level)) {

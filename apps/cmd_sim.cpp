@@ -1,0 +1,88 @@
+// `morphnav sim SCENARIO [--policy ground-first|energy-optimal] [--seed N] [--out DIR] [--json]
+// [--faults SPEC]`: one simulated mission through the real MAVLink and MCU drivers.
+
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "mission/run_summary.hpp"
+#include "mission/sim_runner.hpp"
+
+namespace morphnav::cli {
+namespace {
+
+struct SimArgs {
+  std::string scenario;
+  std::string policy = "ground-first";
+  std::uint64_t seed = 1;
+  std::string out;
+  std::string faults;
+  bool json = false;
+};
+
+}  // namespace
+
+int missionExitCode(const std::string& outcome) {
+  if (outcome == "success") return kExitOk;
+  if (outcome.rfind("failed:", 0) == 0) return kExitFailed;
+  return kExitRuntimeFault;  // aborted by a failsafe: link lost, battery, morph, localization
+}
+
+void printRunTable(const mission::RunResult& r, std::ostream& os) {
+  os << "mission '" << r.scenario << "', policy " << r.policy << ": " << r.outcome << "\n";
+  Table t({"#", "goal", "reached", "modes", "ground m", "air m", "measured J", "predicted J"});
+  int i = 0;
+  for (const auto& g : r.goals) {
+    std::string modes;
+    for (const auto& m : g.report.modes)
+      modes += (modes.empty() ? "" : ">") + m;
+    t.row({std::to_string(++i), g.report.name, g.report.reached ? "yes" : "no",
+           modes.empty() ? "-" : modes, fmt(g.report.distance_ground_m),
+           fmt(g.report.distance_air_m), fmt(g.measured_j, 0), fmt(g.report.predictedTotal(), 0)});
+  }
+  t.print(os);
+  os << "energy J: measured " << fmt(r.measuredTotal(), 0) << " (ground "
+     << fmt(r.measured_ground_j, 0) << ", air " << fmt(r.measured_air_j, 0) << ", transition "
+     << fmt(r.measured_transition_j, 0) << "), predicted " << fmt(r.predictedTotal(), 0)
+     << " (ground " << fmt(r.predicted_ground_j, 0) << ", air " << fmt(r.predicted_air_j, 0)
+     << ", transition " << fmt(r.predicted_transition_j, 0) << ")\n";
+  os << "collisions " << r.collisions << ", morphs " << r.morphs << ", sim " << fmt(r.sim_time_s, 1)
+     << " s, wall " << fmt(r.wall_time_s, 2) << " s\n";
+}
+
+void registerSimCommand(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<SimArgs>();
+  auto* cmd = app.add_subcommand("sim", "run one simulated mission (real MAVLink + MCU drivers)");
+  cmd->add_option("scenario", args->scenario, "builtin name or scenario file")->required();
+  cmd->add_option("--policy", args->policy, "ground-first | energy-optimal")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "simulation seed")->capture_default_str();
+  cmd->add_option("--out", args->out, "run directory (summary.json, trajectory.csv)");
+  cmd->add_option("--faults", args->faults,
+                  "e.g. fc_mute@air+5,mcu_cut@20,loc_drop@10,battery=0.19,jam_joint=0");
+  cmd->add_flag("--json", args->json, "print summary.json on stdout");
+  cmd->callback([args, &exit_code] {
+    exit_code = runGuarded([&] {
+      const auto policy = mission::parsePolicy(args->policy);
+      if (!policy) throw InputError("--policy: expected ground-first or energy-optimal");
+      mission::RunOptions opt;
+      opt.policy = *policy;
+      opt.seed = args->seed;
+      try {
+        opt.faults = mission::parseFaultSpec(args->faults);
+      } catch (const std::invalid_argument& e) {
+        throw InputError(std::string("--faults: ") + e.what());
+      }
+      mission::MissionWorld world(loadScenarioArg(args->scenario));
+      const mission::RunResult r = mission::runSimMission(world, opt);
+      if (!args->out.empty()) mission::writeRunDirectory(r, args->out);
+      if (args->json) {
+        printJson(mission::summaryJson(r));
+      } else {
+        printRunTable(r, std::cout);
+      }
+      return missionExitCode(r.outcome);
+    });
+  });
+}
+
+}  // namespace morphnav::cli

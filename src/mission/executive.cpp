@@ -1,0 +1,416 @@
+#include "mission/executive.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "core/logging.hpp"
+
+namespace morphnav::mission {
+
+using robot::LocomotionMode;
+
+namespace {
+std::string pct(double soc) {
+  std::ostringstream s;
+  s.precision(3);
+  s << soc * 100.0 << " %";
+  return s.str();
+}
+}  // namespace
+
+Executive::Executive(ExecutiveContext ctx, Policy policy, ExecutiveParams params)
+    : ctx_(ctx),
+      policy_(policy),
+      params_(params),
+      profile_(ctx.scenario->robot),
+      energy_(profile_),
+      predictor_(energy_, params_) {
+  const auto& map = ctx_.maps->costmap.costmap();
+  const auto& cp = ctx_.maps->costmap.params();
+  footprint_ = std::make_unique<control::FootprintChecker>(
+      profile_.ugv, map.resolution(),
+      control::InflationShape{cp.inscribed_radius, cp.inflation_radius, cp.cost_scaling});
+  control::DwaParams dp;
+  dp.control_period = params_.tick_s;
+  dwa_ = std::make_unique<control::DwaLocalPlanner>(dp, profile_.ground, *footprint_);
+}
+
+void Executive::start(std::vector<world::Waypoint> goals) {
+  goal_list_ = std::move(goals);
+  reports_.clear();
+  for (const auto& g : goal_list_) {
+    GoalReport r;
+    r.name = g.name;
+    r.position = g.position;
+    reports_.push_back(r);
+  }
+  goal_index_ = 0;
+  if (goal_list_.empty()) {
+    outcome_ = "success";
+    transition(State::kDone, "no goals");
+    return;
+  }
+  transition(State::kPlanning, "goal 1 '" + goal_list_[0].name + "' received");
+}
+
+void Executive::transition(State to, const std::string& reason) {
+  log_.push_back({now(), state_, to, reason});
+  core::logger()->info("mission: {} -> {} ({})", stateName(state_), stateName(to), reason);
+  state_ = to;
+  state_since_ = now();
+  const auto& g = profile_.ground;
+  (void)g;
+  switch (to) {
+    case State::kPlanning:
+      deadline_ = now() + params_.planning_timeout_s;
+      break;
+    case State::kMorphingToUas:
+    case State::kMorphingToUgv:
+      deadline_ = now() + params_.morph_timeout_s;
+      break;
+    case State::kArming:
+      deadline_ = now() + params_.arming_timeout_s;
+      break;
+    case State::kTakingOff:
+      deadline_ = now() + params_.takeoff_timeout_s;
+      break;
+    case State::kLanding:
+      deadline_ = now() + params_.landing_timeout_s;
+      break;
+    case State::kDisarming:
+      deadline_ = now() + params_.disarming_timeout_s;
+      break;
+    case State::kHolding:
+      deadline_ = now() + params_.holding_timeout_s;
+      break;
+    default:
+      deadline_ = now() + 1e9;
+      break;  // driving / flying set their own on entry
+  }
+}
+
+void Executive::abort(const std::string& reason, const std::string& detail) {
+  if (finished()) return;
+  stopWheels();
+  outcome_ = "aborted:" + reason;
+  transition(State::kAborted, detail);
+}
+
+void Executive::failGoal(const std::string& reason, const std::string& detail) {
+  if (finished()) return;
+  stopWheels();
+  outcome_ = "failed:" + reason;
+  transition(State::kAborted, detail);
+}
+
+bool Executive::airborne() const {
+  const auto& fs = ctx_.fc->state();
+  if (state_ == State::kTakingOff || state_ == State::kFlying) return true;
+  if (state_ == State::kLanding || (state_ == State::kHolding && hold_in_air_))
+    return fs.landed != robot::LandedState::kOnGround;
+  return false;
+}
+
+void Executive::noteMode(const char* word) {
+  if (goal_index_ >= reports_.size()) return;
+  auto& m = reports_[goal_index_].modes;
+  if (m.empty() || m.back() != word) m.push_back(word);
+}
+
+void Executive::trackDistance() {
+  if (!pose_ || goal_index_ >= reports_.size()) return;
+  const core::Vec3 p = pose_->pose.position;
+  if (prev_pos_) {
+    const double d = (p - *prev_pos_).norm();
+    if (state_ == State::kDriving) reports_[goal_index_].distance_ground_m += d;
+    if (airborne()) reports_[goal_index_].distance_air_m += d;
+  }
+  prev_pos_ = p;
+}
+
+void Executive::notifyMapChanged(const std::string& why) {
+  map_changed_ = true;
+  core::logger()->info("mission: map changed ({})", why);
+}
+
+void Executive::tick() {
+  if (finished() || state_ == State::kIdle) return;
+  if (checkFailsafes()) return;
+  trackDistance();
+  if (now() > deadline_) {
+    const std::string what = "timeout_" + std::string(stateName(state_));
+    if (state_ == State::kLanding || state_ == State::kHolding) {
+      // LAND already commanded (or the link is gone): nothing safer to do; hold and report.
+      if (state_ == State::kLanding)
+        transition(State::kHolding, "landing not confirmed: holding, reporting");
+      abort(failsafe_.empty() ? what : failsafe_,
+            std::string(stateName(state_)) + " exceeded its timeout");
+    } else if (airborne()) {
+      landNow(what, std::string(stateName(state_)) + " exceeded its timeout");
+    } else {
+      abort(what, std::string(stateName(state_)) + " exceeded its timeout");
+    }
+    return;
+  }
+  switch (state_) {
+    case State::kPlanning:
+      planCurrentGoal();
+      break;
+    case State::kDriving:
+      tickDriving();
+      break;
+    case State::kMorphingToUas:
+    case State::kMorphingToUgv:
+      tickMorph();
+      break;
+    case State::kArming:
+      tickArming();
+      break;
+    case State::kTakingOff:
+      tickTakingOff();
+      break;
+    case State::kFlying:
+      tickFlying();
+      break;
+    case State::kLanding:
+      tickLanding();
+      break;
+    case State::kDisarming:
+      tickDisarming();
+      break;
+    case State::kHolding:
+      tickHolding();
+      break;
+    default:
+      break;
+  }
+}
+
+bool Executive::checkFailsafes() {
+  const bool loc_handled = checkLocalization();
+  if (loc_handled) return true;
+  const auto& fs = ctx_.fc->state();
+  // Flight-controller link lost while airborne: command LAND (it may still get through).
+  if (airborne() && !fs.connected && failsafe_ != "fc_link_lost") {
+    landNow("fc_link_lost", "flight-controller link lost in the air");
+    return true;
+  }
+  // MCU link lost on the ground: stop.
+  const bool on_ground_state = state_ == State::kDriving || state_ == State::kMorphingToUas ||
+                               state_ == State::kMorphingToUgv || state_ == State::kPlanning;
+  if (on_ground_state && !ctx_.base->status().connected && ctx_.base->status().last_status_s >= 0) {
+    abort("mcu_link_lost", "MCU link lost: wheels stopped");
+    return true;
+  }
+  // Battery below the reserve in the air: land at once.
+  const int rem = fs.battery_remaining_pct;
+  const double reserve = profile_.battery.reserve_fraction;
+  if ((state_ == State::kTakingOff || state_ == State::kFlying) && rem >= 0 &&
+      rem / 100.0 < reserve && failsafe_.empty()) {
+    landNow("battery_reserve",
+            "battery " + pct(rem / 100.0) + " below the reserve " + pct(reserve) + ": landing now");
+    return true;
+  }
+  return false;
+}
+
+bool Executive::checkLocalization() {
+  const auto est = ctx_.localization->latest();
+  const bool lost = !est || now() - est->stamp_s > params_.localization_timeout_s;
+  std::string why = est ? "localization stale" : "localization lost";
+  bool jumped = false;
+  if (!lost && last_good_) {
+    const double dt = std::max(1e-3, est->stamp_s - last_good_->stamp_s);
+    const double expected = last_good_->velocity.norm() * dt + 0.05;
+    const double jump = (est->pose.position - last_good_->pose.position).norm();
+    if (est->reset_counter != last_good_->reset_counter ||
+        jump > params_.localization_jump_m + expected) {
+      jumped = true;
+      why = "localization jumped " + std::to_string(jump) + " m";
+    }
+  }
+  if (!lost && !jumped) {
+    pose_ = est;
+    last_good_ = est;
+    if (!loc_ok_ && now() - loc_bad_since_ >= 1.0) {  // consistent again for a second
+      loc_ok_ = true;
+      if (state_ == State::kHolding && !hold_in_air_ && failsafe_ == "localization_lost") {
+        failsafe_.clear();
+        transition(State::kPlanning, "localization recovered: re-planning");
+        return true;
+      }
+    }
+    return false;
+  }
+  loc_bad_since_ = now();
+  if (est) last_good_ = est;  // re-baseline: one jump is one event
+  if (!loc_ok_ || state_ == State::kIdle || finished()) return false;
+  if (state_ == State::kPlanning && !pose_) return false;  // first pose still to come
+  loc_ok_ = false;
+  enterLocalizationHold(jumped ? "localization_jump" : "localization_lost", why);
+  return true;
+}
+
+void Executive::enterLocalizationHold(const std::string& failsafe, const std::string& why) {
+  failsafe_ = failsafe;
+  if (airborne()) {
+    hold_in_air_ = true;
+    hold_point_ = ctx_.fc->state().position;  // the autopilot's own estimate
+    if (hold_point_) ctx_.fc->goTo(*hold_point_, std::nullopt);
+    hold_until_ = now() + params_.air_hold_before_land_s;
+    transition(State::kHolding, why + ": holding, then landing");
+  } else {
+    stopWheels();
+    hold_in_air_ = false;
+    hold_until_ = now() + params_.ground_hold_timeout_s;
+    transition(State::kHolding, why + ": stopped");
+  }
+}
+
+void Executive::landNow(const std::string& failsafe, const std::string& why) {
+  failsafe_ = failsafe;
+  cmd_ = ctx_.fc->setLandMode();
+  land_sent_ = true;
+  transition(State::kLanding, why);
+}
+
+void Executive::planCurrentGoal() {
+  if (!pose_) return;  // wait for a pose (planning has a timeout)
+  legs_.clear();
+  leg_index_ = 0;
+  std::string why;
+  const bool ok = policy_ == Policy::kGroundFirst ? planGroundFirst(why) : planEnergyOptimal(why);
+  if (!ok) {
+    failGoal("no_path", "goal '" + goal_list_[goal_index_].name + "': " + why);
+    return;
+  }
+  startNextLeg(why);
+}
+
+bool Executive::planGroundFirst(std::string& why) {
+  const core::Vec3 goal = goal_list_[goal_index_].position;
+  const auto cfg = ctx_.base->status().configuration;
+  const auto& map = ctx_.maps->costmap.costmap();
+  const auto res = astar_.plan(map, pose_->pose.position.head<2>(), goal.head<2>());
+  if (res.ok()) {
+    if (cfg == LocomotionMode::kAir) {
+      legs_.push_back(Leg::morph(goal, LocomotionMode::kGround));
+      why = "reachable by ground: morph back to UGV, then drive";
+    } else {
+      why = "ground path found (" + std::to_string(res.length_m) + " m)";
+    }
+    legs_.push_back(Leg::drive(goal));
+    return true;
+  }
+  why = "ground planner: " + std::string(planning::gridPlanStatusName(res.status)) + ": fly";
+  if (cfg != LocomotionMode::kAir) legs_.push_back(Leg::morph(goal, LocomotionMode::kAir));
+  legs_.push_back(flyLegTo(goal));
+  return true;
+}
+
+Leg Executive::flyLegTo(const core::Vec3& goal) const {
+  // The paper: take off to a fixed height, straight line at that height, land on the target.
+  Leg leg = Leg::fly(goal);
+  const double base_z = pose_->pose.position.z();
+  leg.takeoff_altitude = profile_.air.takeoff_altitude;
+  const double cruise_z = base_z + leg.takeoff_altitude;
+  leg.route = {{goal.x(), goal.y(), cruise_z}};
+  return leg;
+}
+
+bool Executive::planEnergyOptimal(std::string& why) {
+  if (!ctx_.multimodal) {
+    why = "energy-optimal needs the multi-modal planner";
+    return false;
+  }
+  planning::MultiModalQuery q;
+  q.start = pose_->pose.position;
+  q.start_mode = ctx_.base->status().configuration;
+  q.goal = goal_list_[goal_index_].position;
+  planning::MultiModalPlan plan;
+  try {
+    plan = ctx_.multimodal->plan(q);
+  } catch (const std::exception& e) {
+    plan.feasible = false;
+    plan.reason = e.what();
+  }
+  if (!plan.feasible) {
+    why = "multi-modal plan infeasible: " + plan.reason;
+    return false;
+  }
+  for (const auto& s : plan.segments) {
+    if (s.waypoints.empty()) continue;
+    switch (s.mode) {
+      case planning::SegmentMode::kGround:
+        legs_.push_back(Leg::drive(s.waypoints.back()));
+        break;
+      case planning::SegmentMode::kTransition:
+        legs_.push_back(Leg::morph(s.waypoints.front(), s.morph_to));
+        break;
+      case planning::SegmentMode::kAir: {
+        // waypoints: ground point, take-off point above it, ..., point above landing, ground.
+        const auto& w = s.waypoints;
+        Leg leg = Leg::fly(w.back());
+        leg.takeoff_altitude = w.size() > 1 ? w[1].z() - w[0].z() : params_.land_handover_height_m;
+        for (std::size_t i = 2; i + 1 < w.size(); ++i)
+          leg.route.push_back(w[i]);
+        if (leg.route.empty())
+          leg.route.push_back(w.back() + core::Vec3(0, 0, leg.takeoff_altitude));
+        legs_.push_back(leg);
+        break;
+      }
+    }
+  }
+  std::ostringstream s;
+  s << "multi-modal plan: " << plan.segments.size() << " segments, " << plan.transitions
+    << " transitions, " << static_cast<int>(plan.energyTotal()) << " J";
+  why = s.str();
+  return true;
+}
+
+void Executive::startNextLeg(const std::string& reason) {
+  if (leg_index_ >= legs_.size()) {
+    goalReached();
+    return;
+  }
+  const Leg& leg = legs_[leg_index_];
+  std::string why;
+  switch (leg.kind) {
+    case Leg::Kind::kDrive:
+      if (!startDriving(leg.target, why)) {
+        failGoal("no_path", why);
+        return;
+      }
+      noteMode("ground");
+      transition(State::kDriving, reason);
+      break;
+    case Leg::Kind::kMorph:
+      morph_ticket_.reset();
+      morph_attempts_ = 0;
+      noteMode("transition");
+      transition(
+          leg.morph_to == LocomotionMode::kAir ? State::kMorphingToUas : State::kMorphingToUgv,
+          reason);
+      break;
+    case Leg::Kind::kFly:
+      cmd_.reset();
+      cmd_stage_ = 0;
+      transition(State::kArming, reason);
+      break;
+  }
+}
+
+void Executive::goalReached() {
+  GoalReport& r = reports_[goal_index_];
+  r.reached = true;
+  ++goal_index_;
+  if (goal_index_ >= goal_list_.size()) {
+    outcome_ = "success";
+    transition(State::kDone, "goal '" + r.name + "' reached; all goals reached");
+    return;
+  }
+  transition(State::kPlanning,
+             "goal '" + r.name + "' reached; next goal '" + goal_list_[goal_index_].name + "'");
+}
+
+}  // namespace morphnav::mission

@@ -1,0 +1,178 @@
+#pragma once
+// The mission executive: an explicit state machine that takes the robot through its goals
+// (idle -> planning -> driving | morphing -> arming -> taking off -> flying -> landing ->
+// disarming -> ... -> done), logging every transition with its reason. It reaches the robot only
+// through robot::FlightController, robot::BaseController and robot::Localization, plus the map
+// stack and the planners; time comes only from a core::Clock. Every state has a timeout.
+//
+// The owner pumps the three interfaces (update()) and calls tick() every params.tick_s.
+//
+//   Executive exec({&clock, &fc, &base, &loc, &scenario, &maps, &mm}, Policy::kGroundFirst);
+//   exec.start(scenario.goals);
+//   while (!exec.finished()) { step the world and drivers; if (due) exec.tick(); }
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "control/dwa_local_planner.hpp"
+#include "core/clock.hpp"
+#include "mapping/scenario_maps.hpp"
+#include "mission/energy_prediction.hpp"
+#include "mission/mission_types.hpp"
+#include "planning/grid_astar.hpp"
+#include "planning/multimodal_planner.hpp"
+#include "planning/replan_policy.hpp"
+#include "robot/base_controller.hpp"
+#include "robot/flight_controller.hpp"
+#include "robot/localization.hpp"
+#include "world/scenario.hpp"
+
+namespace morphnav::mission {
+
+struct ExecutiveContext {
+  const core::Clock* clock = nullptr;
+  robot::FlightController* fc = nullptr;
+  robot::BaseController* base = nullptr;
+  robot::Localization* localization = nullptr;
+  const world::Scenario* scenario = nullptr;
+  const mapping::ScenarioMaps* maps = nullptr;
+  const planning::MultiModalPlanner* multimodal = nullptr;  ///< required for energy-optimal
+};
+
+/// One step of the plan for the current goal.
+struct Leg {
+  enum class Kind { kDrive, kMorph, kFly } kind = Kind::kDrive;
+  core::Vec3 target = core::Vec3::Zero();  ///< drive: end point; fly: landing point
+  robot::LocomotionMode morph_to = robot::LocomotionMode::kGround;
+  double takeoff_altitude = 0.0;  ///< fly: above the take-off surface
+  std::vector<core::Vec3> route;  ///< fly: air waypoints after the take-off climb
+
+  static Leg drive(const core::Vec3& to) { return make(Kind::kDrive, to); }
+  static Leg morph(const core::Vec3& at, robot::LocomotionMode m) {
+    Leg l = make(Kind::kMorph, at);
+    l.morph_to = m;
+    return l;
+  }
+  static Leg fly(const core::Vec3& land_at) { return make(Kind::kFly, land_at); }
+
+ private:
+  static Leg make(Kind k, const core::Vec3& t) {
+    Leg l;
+    l.kind = k;
+    l.target = t;
+    return l;
+  }
+};
+
+class Executive {
+ public:
+  Executive(ExecutiveContext ctx, Policy policy, ExecutiveParams params = {});
+
+  void start(std::vector<world::Waypoint> goals);
+  /// One control cycle.
+  void tick();
+  /// The map changed (re-plan hook): the current ground path is re-checked and re-planned.
+  void notifyMapChanged(const std::string& why);
+
+  bool finished() const { return state_ == State::kDone || state_ == State::kAborted; }
+  State state() const { return state_; }
+  Policy policy() const { return policy_; }
+  const ExecutiveParams& params() const { return params_; }
+  const std::vector<Transition>& transitions() const { return log_; }
+  const std::vector<GoalReport>& goals() const { return reports_; }
+  /// "success" | "aborted:<reason>" | "failed:<reason>" (empty while running).
+  const std::string& outcome() const { return outcome_; }
+  int morphCount() const { return morphs_; }
+
+ private:
+  double now() const { return ctx_.clock->now(); }
+  void transition(State to, const std::string& reason);
+  void abort(const std::string& reason, const std::string& detail);
+  void failGoal(const std::string& reason, const std::string& detail);
+  bool airborne() const;
+  void noteMode(const char* word);
+  void trackDistance();
+  // Failsafes, checked every tick before the state's own step; true = handled this tick.
+  bool checkFailsafes();
+  bool checkLocalization();
+  void enterLocalizationHold(const std::string& failsafe, const std::string& why);
+  void landNow(const std::string& failsafe, const std::string& why);
+  // Planning.
+  void planCurrentGoal();
+  bool planGroundFirst(std::string& why);
+  bool planEnergyOptimal(std::string& why);
+  Leg flyLegTo(const core::Vec3& goal) const;
+  void startNextLeg(const std::string& reason);
+  void goalReached();
+  // Ground (executive_ground.cpp).
+  bool startDriving(const core::Vec3& target, std::string& why);
+  void tickDriving();
+  void stopWheels();
+  void tickMorph();
+  bool replanGround(planning::ReplanReason reason);
+  // Air (executive_air.cpp).
+  void tickArming();
+  void tickTakingOff();
+  void tickFlying();
+  void tickLanding();
+  void tickDisarming();
+  void tickHolding();
+  void sendCarrot();
+
+  ExecutiveContext ctx_;
+  Policy policy_;
+  ExecutiveParams params_;
+  robot::RobotProfile profile_;
+  robot::EnergyModel energy_;
+  EnergyPredictor predictor_;
+
+  State state_ = State::kIdle;
+  double state_since_ = 0.0, deadline_ = 0.0;
+  std::vector<Transition> log_;
+  std::string outcome_;
+  std::vector<world::Waypoint> goal_list_;
+  std::vector<GoalReport> reports_;
+  std::size_t goal_index_ = 0;
+  std::vector<Leg> legs_;
+  std::size_t leg_index_ = 0;
+  int morphs_ = 0;
+
+  // Localization bookkeeping.
+  std::optional<robot::PoseEstimate> pose_;
+  std::optional<robot::PoseEstimate> last_good_;
+  std::optional<core::Vec3> prev_pos_;
+  double loc_bad_since_ = -1e9;
+  bool loc_ok_ = true;
+  std::string failsafe_;  ///< active failsafe (mission ends aborted after the safe state)
+
+  // Ground.
+  planning::GridAStar astar_;
+  planning::ReplanPolicy replan_;
+  std::unique_ptr<control::FootprintChecker> footprint_;
+  std::unique_ptr<control::DwaLocalPlanner> dwa_;
+  std::vector<core::Vec2> drive_path_;
+  core::Vec3 drive_target_ = core::Vec3::Zero();
+  bool map_changed_ = false;
+  double drive_pred_length_ = 0.0;  ///< planned length of what was driven (re-plans included)
+
+  // Morph.
+  std::optional<robot::CommandTicket> morph_ticket_;
+  int morph_attempts_ = 0;
+
+  // Air.
+  std::optional<robot::CommandTicket> cmd_;
+  int cmd_stage_ = 0;
+  double surface_z_ = 0.0;  ///< take-off surface height
+  std::vector<core::Vec3> carrot_path_;
+  double carrot_s_ = 0.0, carrot_length_ = 0.0;
+  double carrot_last_s_ = 0.0;
+  bool land_sent_ = false;
+  double hold_until_ = 0.0;
+  bool hold_in_air_ = false;
+  std::optional<core::Vec3> hold_point_;
+};
+
+}  // namespace morphnav::mission

@@ -1,0 +1,183 @@
+// Executive: guided flight through the FlightController (GUIDED, arm, take off, a carrot along
+// the route, guided descent, LAND, disarm) and the holding state.
+#include <algorithm>
+#include <cmath>
+
+#include "mission/executive.hpp"
+
+namespace morphnav::mission {
+
+namespace {
+std::string describe(const robot::CommandStatus& s) {
+  return std::string(robot::commandStateName(s.state)) + (s.detail.empty() ? "" : " " + s.detail);
+}
+}  // namespace
+
+void Executive::tickArming() {
+  auto& fc = *ctx_.fc;
+  if (!fc.state().connected) return;  // wait for the link (the state has a timeout)
+  if (cmd_stage_ == 0) {
+    const int rem = fc.state().battery_remaining_pct;
+    const double reserve = profile_.battery.reserve_fraction;
+    if (rem >= 0 && rem / 100.0 < reserve) {
+      abort("battery_reserve", "take-off refused: battery " + std::to_string(rem) +
+                                   " % below the reserve " +
+                                   std::to_string(static_cast<int>(reserve * 100)) + " %");
+      return;
+    }
+    cmd_ = fc.setGuided();
+    cmd_stage_ = 1;
+    return;
+  }
+  const auto st = fc.commandStatus(*cmd_);
+  if (!st.done()) return;
+  if (!st.ok()) {
+    abort("arming_failed", std::string(cmd_stage_ == 1 ? "GUIDED" : "arm") + " " + describe(st));
+    return;
+  }
+  if (cmd_stage_ == 1) {
+    cmd_ = fc.arm();
+    cmd_stage_ = 2;
+  } else if (fc.state().armed) {
+    cmd_.reset();
+    cmd_stage_ = 0;
+    surface_z_ = pose_->pose.position.z();
+    noteMode("air");
+    transition(State::kTakingOff, "GUIDED and armed");
+  }
+}
+
+void Executive::tickTakingOff() {
+  auto& fc = *ctx_.fc;
+  const Leg& leg = legs_[leg_index_];
+  if (cmd_stage_ == 0) {
+    cmd_ = fc.takeoff(leg.takeoff_altitude);
+    cmd_stage_ = 1;
+    return;
+  }
+  const auto st = fc.commandStatus(*cmd_);
+  if (!st.done()) return;
+  if (!st.ok()) {
+    // Armed on the ground, take-off refused: disarm and stop here.
+    failsafe_ = "takeoff_failed";
+    cmd_.reset();
+    transition(State::kDisarming, "take-off " + describe(st));
+    return;
+  }
+  const auto& pos = fc.state().position;
+  if (!pos || pos->z() < surface_z_ + leg.takeoff_altitude - params_.takeoff_tolerance_m) return;
+  // The carrot path: here, the route, then above the landing point at the hand-over height.
+  carrot_path_ = {*pos};
+  for (const auto& w : leg.route)
+    carrot_path_.push_back(w);
+  const core::Vec3 handover = leg.target + core::Vec3(0, 0, params_.land_handover_height_m);
+  if ((carrot_path_.back() - handover).norm() > 1e-3) carrot_path_.push_back(handover);
+  carrot_length_ = 0.0;
+  double expected = 0.0;
+  for (std::size_t i = 1; i < carrot_path_.size(); ++i) {
+    carrot_length_ += (carrot_path_[i] - carrot_path_[i - 1]).norm();
+    expected += predictor_.segmentTime(carrot_path_[i - 1], carrot_path_[i]);
+  }
+  carrot_s_ = 0.0;
+  carrot_last_s_ = now();
+  reports_[goal_index_].predicted_air_j +=
+      predictor_.flightJ(leg.takeoff_altitude, {carrot_path_.begin(), carrot_path_.end()});
+  transition(State::kFlying, "reached take-off altitude");
+  deadline_ = now() + params_.motion_timeout_factor * expected + 30.0;
+  sendCarrot();
+}
+
+void Executive::sendCarrot() {
+  // Walk carrot_s_ metres along the path; each segment at its own speed (EnergyPredictor).
+  double s = carrot_s_;
+  for (std::size_t i = 1; i < carrot_path_.size(); ++i) {
+    const core::Vec3 d = carrot_path_[i] - carrot_path_[i - 1];
+    const double len = d.norm();
+    if (s <= len || i + 1 == carrot_path_.size()) {
+      const double f = len > 1e-9 ? std::min(1.0, s / len) : 1.0;
+      ctx_.fc->goTo(carrot_path_[i - 1] + f * d, std::nullopt);
+      return;
+    }
+    s -= len;
+  }
+  ctx_.fc->goTo(carrot_path_.back(), std::nullopt);
+}
+
+void Executive::tickFlying() {
+  const double dt = now() - carrot_last_s_;
+  carrot_last_s_ = now();
+  // Advance the carrot at the speed of the segment it is on.
+  double s = carrot_s_;
+  for (std::size_t i = 1; i < carrot_path_.size(); ++i) {
+    const double len = (carrot_path_[i] - carrot_path_[i - 1]).norm();
+    if (s < len) {
+      const double v =
+          len / std::max(1e-6, predictor_.segmentTime(carrot_path_[i - 1], carrot_path_[i]));
+      carrot_s_ = std::min(carrot_length_, carrot_s_ + v * dt);
+      break;
+    }
+    s -= len;
+  }
+  sendCarrot();
+  const auto& fs = ctx_.fc->state();
+  if (carrot_s_ < carrot_length_ || !fs.position) return;
+  const core::Vec3 err = *fs.position - carrot_path_.back();
+  if (err.head<2>().norm() > params_.arrival_xy_m || std::abs(err.z()) > params_.arrival_z_m ||
+      fs.velocity.norm() > params_.arrival_speed_mps)
+    return;
+  cmd_ = ctx_.fc->land();
+  land_sent_ = true;
+  transition(State::kLanding, "arrived above the landing point");
+}
+
+void Executive::tickLanding() {
+  auto& fc = *ctx_.fc;
+  const auto& fs = fc.state();
+  if (cmd_) {
+    const auto st = fc.commandStatus(*cmd_);
+    if (st.done() && !st.ok()) {
+      cmd_ = fc.setLandMode();  // NAV_LAND refused or lost: LAND mode instead
+      log_.push_back({now(), state_, state_, "land " + describe(st) + ": LAND mode"});
+      if (!fs.connected) cmd_.reset();
+    }
+  }
+  if (!fs.connected) return;  // the deadline turns this into holding-and-report
+  if (fs.landed != robot::LandedState::kOnGround) return;
+  cmd_.reset();
+  cmd_stage_ = 0;
+  transition(State::kDisarming, "landed");
+}
+
+void Executive::tickDisarming() {
+  auto& fc = *ctx_.fc;
+  if (fc.state().armed) {
+    if (!cmd_ || fc.commandStatus(*cmd_).done()) {
+      if (cmd_ && !fc.commandStatus(*cmd_).ok() && cmd_stage_ > 0) return;  // wait; timeout
+      cmd_ = fc.disarm();
+      cmd_stage_ = 1;
+    }
+    return;
+  }
+  cmd_.reset();
+  if (!failsafe_.empty()) {
+    abort(failsafe_, "on the ground and disarmed after the failsafe");
+    return;
+  }
+  ++leg_index_;
+  startNextLeg("disarmed at the landing point");
+}
+
+void Executive::tickHolding() {
+  if (hold_in_air_) {
+    if (hold_point_) ctx_.fc->goTo(*hold_point_, std::nullopt);
+    if (now() >= hold_until_)
+      landNow(failsafe_, "held " + std::to_string(params_.air_hold_before_land_s) +
+                             " s without localization: landing");
+    return;
+  }
+  stopWheels();
+  if (now() >= hold_until_)
+    abort(failsafe_.empty() ? "hold_timeout" : failsafe_, "localization did not recover");
+}
+
+}  // namespace morphnav::mission

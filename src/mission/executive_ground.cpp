@@ -1,0 +1,143 @@
+// Executive: driving (grid A* + smoothing + ReplanPolicy + DWA) and morphing.
+#include <cmath>
+
+#include "core/logging.hpp"
+#include "mission/executive.hpp"
+#include "planning/grid_path_smoother.hpp"
+
+namespace morphnav::mission {
+
+using robot::LocomotionMode;
+
+namespace {
+double polylineLength(const std::vector<core::Vec2>& p, std::size_t from = 0) {
+  double len = 0.0;
+  for (std::size_t i = from + 1; i < p.size(); ++i)
+    len += (p[i] - p[i - 1]).norm();
+  return len;
+}
+std::size_t nearestVertex(const std::vector<core::Vec2>& p, const core::Vec2& q) {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < p.size(); ++i)
+    if ((p[i] - q).squaredNorm() < (p[best] - q).squaredNorm()) best = i;
+  return best;
+}
+}  // namespace
+
+bool Executive::startDriving(const core::Vec3& target, std::string& why) {
+  const auto& map = ctx_.maps->costmap.costmap();
+  const auto res = astar_.plan(map, pose_->pose.position.head<2>(), target.head<2>());
+  if (!res.ok()) {
+    why = "ground planner: " + std::string(planning::gridPlanStatusName(res.status));
+    return false;
+  }
+  replan_.setPath(map, res);
+  planning::SmoothingParams sp;
+  sp.output_spacing_m = 0.1;
+  drive_path_ = planning::smoothGridPath(astar_, map, res, sp);
+  dwa_->setPath(drive_path_);
+  drive_target_ = target;
+  drive_pred_length_ = polylineLength(drive_path_);
+  map_changed_ = false;
+  const double expected = drive_pred_length_ / profile_.ground.cruise_speed;
+  deadline_ = now() + params_.motion_timeout_factor * expected + 30.0;
+  return true;
+}
+
+bool Executive::replanGround(planning::ReplanReason reason) {
+  const auto& map = ctx_.maps->costmap.costmap();
+  const core::Vec2 here = pose_->pose.position.head<2>();
+  const auto res = astar_.plan(map, here, drive_target_.head<2>());
+  if (!res.ok()) {
+    if (reason == planning::ReplanReason::kPathBlocked) return false;
+    replan_.acknowledgeMap(map);
+    return true;
+  }
+  if (!replan_.shouldAdopt(astar_, map, res, reason)) {
+    replan_.acknowledgeMap(map);
+    return true;
+  }
+  // The prediction follows what is driven: drop the old remainder, add the new path.
+  drive_pred_length_ -= polylineLength(drive_path_, nearestVertex(drive_path_, here));
+  replan_.setPath(map, res);
+  planning::SmoothingParams sp;
+  sp.output_spacing_m = 0.1;
+  drive_path_ = planning::smoothGridPath(astar_, map, res, sp);
+  dwa_->setPath(drive_path_);
+  drive_pred_length_ += polylineLength(drive_path_);
+  log_.push_back(
+      {now(), state_, state_, "re-planned: " + std::string(planning::replanReasonName(reason))});
+  return true;
+}
+
+void Executive::stopWheels() {
+  ctx_.base->setWheelVelocities({});
+}
+
+void Executive::tickDriving() {
+  const auto& map = ctx_.maps->costmap.costmap();
+  const core::Pose2 pose{pose_->pose.position.x(), pose_->pose.position.y(), pose_->pose.yaw()};
+  auto reason = replan_.check(astar_, map, pose.xy());
+  if (map_changed_ && reason == planning::ReplanReason::kNone)
+    reason = planning::ReplanReason::kMapChangedOnPath;
+  map_changed_ = false;
+  if (reason != planning::ReplanReason::kNone && !replanGround(reason)) {
+    stopWheels();
+    failGoal("no_path", "ground path blocked and no alternative");
+    return;
+  }
+  const auto& odo = ctx_.base->status().odometry;
+  const auto r = dwa_->computeVelocity(map, pose, {odo.linear, odo.angular}, now());
+  if (r.status == control::LocalPlanStatus::kGoalReached) {
+    stopWheels();
+    if (std::abs(odo.linear) > params_.stop_speed_mps ||
+        std::abs(odo.angular) > 5 * params_.stop_speed_mps)
+      return;  // settle before the next leg (morphing refuses a moving robot)
+    reports_[goal_index_].predicted_ground_j += predictor_.groundJ(drive_pred_length_);
+    ++leg_index_;
+    startNextLeg("arrived at " +
+                 std::string(leg_index_ >= legs_.size() ? "the goal" : "the leg end") +
+                 " by ground");
+    return;
+  }
+  const double wheel_r = 0.5 * profile_.wheel_diameter;
+  ctx_.base->setWheelVelocities(
+      robot::unicycleToWheels(r.cmd.v, r.cmd.w, profile_.ground.track_width, wheel_r));
+}
+
+void Executive::tickMorph() {
+  const LocomotionMode target =
+      state_ == State::kMorphingToUas ? LocomotionMode::kAir : LocomotionMode::kGround;
+  const auto& st = ctx_.base->status();
+  if (!morph_ticket_) {
+    stopWheels();
+    if (std::abs(st.odometry.linear) > params_.stop_speed_mps) return;  // still rolling
+    morph_ticket_ = ctx_.base->morphTo(target);
+    ++morph_attempts_;
+    return;
+  }
+  const auto cs = ctx_.base->commandStatus(*morph_ticket_);
+  if (!cs.done()) return;
+  if (cs.ok() && st.configuration == target) {
+    ++morphs_;
+    const LocomotionMode from =
+        target == LocomotionMode::kAir ? LocomotionMode::kGround : LocomotionMode::kAir;
+    reports_[goal_index_].predicted_transition_j += predictor_.morphJ(from, target);
+    morph_ticket_.reset();
+    ++leg_index_;
+    startNextLeg("morphed to " + std::string(robot::configurationName(target)));
+    return;
+  }
+  const std::string detail = std::string(robot::commandStateName(cs.state)) +
+                             (cs.detail.empty() ? "" : " (" + cs.detail + ")");
+  morph_ticket_.reset();
+  if (morph_attempts_ < 2) {
+    log_.push_back({now(), state_, state_, "morph failed: " + detail + "; retrying once"});
+    deadline_ = now() + params_.morph_timeout_s;
+    return;  // the next tick sends it again
+  }
+  abort("morph_failed",
+        "morph to " + std::string(robot::configurationName(target)) + " failed twice: " + detail);
+}
+
+}  // namespace morphnav::mission

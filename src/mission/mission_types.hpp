@@ -1,0 +1,85 @@
+#pragma once
+// Vocabulary of the mission executive: states, policies, the transition log and the report.
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/geometry.hpp"
+
+namespace morphnav::mission {
+
+enum class State {
+  kIdle,
+  kPlanning,
+  kDriving,
+  kMorphingToUas,
+  kArming,  ///< GUIDED, then arm
+  kTakingOff,
+  kFlying,
+  kLanding,
+  kDisarming,
+  kMorphingToUgv,
+  kHolding,
+  kDone,
+  kAborted,
+};
+std::string_view stateName(State s);
+
+enum class Policy { kGroundFirst, kEnergyOptimal };
+std::string_view policyName(Policy p);  ///< "ground-first", "energy-optimal"
+std::optional<Policy> parsePolicy(std::string_view text);
+
+struct Transition {
+  double time_s = 0.0;
+  State from = State::kIdle;
+  State to = State::kIdle;
+  std::string reason;
+};
+
+/// What happened while the robot worked towards one goal.
+struct GoalReport {
+  std::string name;
+  core::Vec3 position = core::Vec3::Zero();
+  bool reached = false;
+  std::vector<std::string> modes;  ///< "ground" | "air" | "transition", in order, no repeats
+  double distance_ground_m = 0.0, distance_air_m = 0.0;
+  double predicted_ground_j = 0.0, predicted_air_j = 0.0, predicted_transition_j = 0.0;
+  double predictedTotal() const {
+    return predicted_ground_j + predicted_air_j + predicted_transition_j;
+  }
+};
+
+/// Executive parameters. Timing rules here are also what the energy prediction assumes.
+struct ExecutiveParams {
+  double tick_s = 0.1;  ///< control cycle (DWA period)
+  // Flight.
+  double carrot_lookahead_m = 0.8;   ///< stream the next waypoint when within this distance
+  double arrival_xy_m = 0.2;         ///< final air waypoint: horizontal tolerance
+  double arrival_z_m = 0.2;          ///< final air waypoint: vertical tolerance
+  double arrival_speed_mps = 0.25;   ///< and slower than this
+  double takeoff_tolerance_m = 0.2;  ///< take-off complete this close to its altitude
+  /// The autopilot's reaction delay to a new command (the paper: "approximately a second").
+  double fc_latency_s = 1.0;
+  /// Guided descent ends this high above the landing surface; LAND does the rest.
+  double land_handover_height_m = 0.6;
+  double land_speed_mps = 0.3;  ///< the autopilot's LAND_SPEED setting (final descent)
+  // Localization checks.
+  double localization_timeout_s = 0.5;  ///< no estimate for this long = lost
+  double localization_jump_m = 0.5;     ///< an estimate this far from the previous = jump
+  double air_hold_before_land_s = 3.0;  ///< localization lost in the air: hold, then land
+  double ground_hold_timeout_s = 5.0;   ///< localization lost on the ground: wait, then abort
+  // Per-state timeouts: fixed parts; the moving states add a multiple of the expected time.
+  double planning_timeout_s = 5.0;
+  double morph_timeout_s = 15.0;
+  double arming_timeout_s = 15.0;
+  double takeoff_timeout_s = 20.0;
+  double landing_timeout_s = 40.0;
+  double disarming_timeout_s = 15.0;
+  double holding_timeout_s = 30.0;     ///< link gone in the air: hold this long, then report
+  double motion_timeout_factor = 3.0;  ///< driving / flying: this x the expected time + 30 s
+  double stop_speed_mps = 0.02;        ///< "stopped" for morphing
+};
+
+}  // namespace morphnav::mission

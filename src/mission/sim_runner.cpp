@@ -1,0 +1,259 @@
+#include "mission/sim_runner.hpp"
+
+#include <poll.h>
+
+#include <stdexcept>
+
+#include "core/clock.hpp"
+#include "drivers/mavlink/ardupilot_client.hpp"
+#include "drivers/mcu/mcu_base_controller.hpp"
+#include "drivers/transport/pty_pair.hpp"
+#include "drivers/transport/serial_port.hpp"
+#include "drivers/transport/udp_socket.hpp"
+#include "sim/fc/sim_arducopter.hpp"
+#include "sim/fc/vehicle_airframe.hpp"
+#include "sim/mcu/simulated_mcu.hpp"
+#include "sim/mcu/vehicle_base_hardware.hpp"
+
+namespace morphnav::mission {
+
+namespace {
+
+/// The MCU's end of the serial line; cut() makes it a dead wire in both directions.
+class CuttableStream final : public drivers::ByteStream {
+ public:
+  explicit CuttableStream(drivers::ByteStream& inner) : inner_(inner) {}
+  std::size_t read(std::span<std::uint8_t> b) override {
+    if (!cut_) return inner_.read(b);
+    while (inner_.read(b) > 0) {
+    }  // bytes the host sends vanish
+    return 0;
+  }
+  std::size_t write(std::span<const std::uint8_t> d) override {
+    return cut_ ? d.size() : inner_.write(d);
+  }
+  std::string describe() const override { return inner_.describe(); }
+  void cut() { cut_ = true; }
+  bool isCut() const { return cut_; }
+
+ private:
+  drivers::ByteStream& inner_;
+  bool cut_ = false;
+};
+
+/// The vehicle's MCU face with one joint that may be jammed (ignores its targets).
+class JammableBase final : public sim::mcu::SimBaseHardware {
+ public:
+  JammableBase(sim::Vehicle& v, std::optional<int> jammed) : hw_(v), jammed_(jammed) {}
+  void setWheelSpeeds(const robot::WheelSpeeds& w) override { hw_.setWheelSpeeds(w); }
+  sim::mcu::EncoderCounts encoderCounts() const override { return hw_.encoderCounts(); }
+  void setJointTarget(int joint, double rad) override {
+    if (jammed_ && *jammed_ == joint) return;
+    hw_.setJointTarget(joint, rad);
+  }
+  robot::JointAngles jointAngles() const override { return hw_.jointAngles(); }
+  double batteryVoltage() const override { return hw_.batteryVoltage(); }
+  double batteryCurrent() const override { return hw_.batteryCurrent(); }
+
+ private:
+  sim::mcu::VehicleBaseHardware hw_;
+  std::optional<int> jammed_;
+};
+
+}  // namespace
+
+MissionWorld::MissionWorld(world::Scenario scenario)
+    : scenario_(std::move(scenario)),
+      maps_(std::make_unique<mapping::ScenarioMaps>(mapping::buildScenarioMaps(scenario_))) {}
+
+const planning::MultiModalPlanner& MissionWorld::multimodal() {
+  if (!mm_) {
+    mm_ = std::make_unique<planning::MultiModalPlanner>(scenario_, *maps_);
+    mm_->build();
+  }
+  return *mm_;
+}
+
+RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
+  core::RealClock wall;
+  const world::Scenario& sc = mw.scenario();
+  sim::SimParams sp;
+  sp.seed = opt.seed;
+  if (opt.faults.battery_soc) sp.battery.initial_soc = *opt.faults.battery_soc;
+  sim::Simulation sim = sim::Simulation::fromScenario(sc, sp);
+  core::SimClock& clock = sim.clock();
+
+  // Flight controller: simulated ArduCopter <-> real client over loopback UDP.
+  auto fc_socket = drivers::UdpSocket::bind("127.0.0.1:0");
+  auto client_socket =
+      drivers::UdpSocket::connect("127.0.0.1:" + std::to_string(fc_socket.localPort()));
+  sim::fc::VehicleAirframe airframe(sim.vehicle());
+  sim::fc::SimArduCopter fc_sim(fc_socket, airframe, clock);
+  drivers::mavlink::ArdupilotClient fc(client_socket, clock);
+
+  // MCU: firmware on the pty master <-> real host driver on the slave tty.
+  drivers::PtyPair pty;
+  CuttableStream mcu_line(pty);
+  JammableBase hal(sim.vehicle(), opt.faults.jam_joint);
+  drivers::SerialPort port(pty.slavePath(), 115200);
+  drivers::mcu::McuBaseController base(port, clock,
+                                       drivers::mcu::McuLinkConfig::fromProfile(sc.robot));
+  sim::mcu::SimulatedMcu mcu(hal, clock, mcu_line);
+
+  SimPoseLocalization truth(sim, opt.localization_sigma_m, opt.seed);
+  LocalizationFaults lf;
+  lf.drop_after_s = opt.faults.loc_drop_at;
+  lf.jump_at_s = opt.faults.loc_jump_at;
+  FaultyLocalization loc(truth, clock, lf);
+
+  const planning::MultiModalPlanner* mm =
+      opt.policy == Policy::kEnergyOptimal ? &mw.multimodal() : nullptr;
+  const double wall_start = wall.now();  // the roadmap is built once per scenario, not per run
+  Executive exec({&clock, &fc, &base, &loc, &sc, &mw.maps(), mm}, opt.policy, opt.executive);
+
+  auto pump = [&] {
+    fc_sim.update();
+    fc.update();
+    mcu.update();
+    base.update();
+    // The kernel delivers pty bytes asynchronously: wait until both sides have everything,
+    // so the run depends only on simulated time.
+    for (int guard = 0; guard < 200 && !mcu_line.isCut(); ++guard) {
+      if (base.stats().bytes_rx == mcu.bytesTx() && mcu.bytesRx() == base.stats().bytes_tx) break;
+      pollfd fds[2] = {{port.fd(), POLLIN, 0}, {pty.masterFd(), POLLIN, 0}};
+      ::poll(fds, 2, 50);
+      mcu.update();
+      base.update();
+    }
+    loc.update();
+  };
+
+  RunResult out;
+  out.policy = std::string(policyName(opt.policy));
+  out.scenario = sc.name;
+  std::optional<double> takeoff_s;
+  bool prev_air = false;
+  std::size_t reached = 0;
+  double energy_mark = 0.0;
+  const std::int64_t tick_ns = core::secondsToNs(opt.executive.tick_s);
+  std::int64_t next_tick = 0;
+  pump();
+  exec.start(sc.goals);
+  while (!exec.finished() && sim.time() < opt.time_limit_s) {
+    sim.step();
+    const bool in_air = !sim.vehicle().airState().landed;
+    if (in_air && !prev_air && !takeoff_s) takeoff_s = sim.time();
+    prev_air = in_air;
+    const double t = sim.time();
+    const auto& f = opt.faults;
+    if (f.fc_mute_after_takeoff && takeoff_s && t >= *takeoff_s + *f.fc_mute_after_takeoff)
+      fc_sim.faults().mute = true;
+    if (f.fc_drop_acks_at && t >= *f.fc_drop_acks_at) fc_sim.faults().drop_acks = true;
+    if (f.mcu_cut_at && t >= *f.mcu_cut_at) mcu_line.cut();
+    if (f.loc_drop_after_takeoff && takeoff_s && !lf.drop_after_s) {
+      lf.drop_after_s = *takeoff_s + *f.loc_drop_after_takeoff;
+      loc.faults() = lf;
+    }
+    pump();
+    if (clock.nowNs() >= next_tick) {
+      next_tick = clock.nowNs() + tick_ns;
+      exec.tick();
+      std::size_t now_reached = 0;
+      for (const auto& g : exec.goals())
+        now_reached += g.reached;
+      if (now_reached > reached) {
+        reached = now_reached;
+        const double e = sim.vehicle().battery().energyDrawnJ();
+        out.goals.push_back({exec.goals()[reached - 1], e - energy_mark});
+        energy_mark = e;
+      }
+    }
+  }
+  // Let the last commands settle (wheels stop on the watchdog) before reading the battery.
+  for (int i = 0; i < 100; ++i) {
+    sim.step();
+    pump();
+  }
+  const auto& bat = sim.vehicle().battery();
+  for (std::size_t i = out.goals.size(); i < exec.goals().size(); ++i)
+    out.goals.push_back(
+        {exec.goals()[i], i == out.goals.size() ? bat.energyDrawnJ() - energy_mark : 0.0});
+  out.outcome = exec.finished() ? exec.outcome() : "failed:time_limit";
+  out.transitions = exec.transitions();
+  out.morphs = exec.morphCount();
+  out.measured_ground_j = bat.energyJ(sim::EnergyBucket::kGround);
+  out.measured_air_j = bat.energyJ(sim::EnergyBucket::kAir);
+  out.measured_transition_j = bat.energyJ(sim::EnergyBucket::kTransition);
+  for (const auto& g : exec.goals()) {
+    out.predicted_ground_j += g.predicted_ground_j;
+    out.predicted_air_j += g.predicted_air_j;
+    out.predicted_transition_j += g.predicted_transition_j;
+  }
+  out.collisions = sim.collisionCount();
+  for (const auto& e : sim.eventLog())
+    if (sim::isFailure(e.type)) out.sim_failures.push_back(sim::eventTypeName(e.type));
+  out.sim_time_s = sim.time();
+  out.wall_time_s = wall.now() - wall_start;
+  out.trajectory_csv = sim.trajectoryCsv();
+  return out;
+}
+
+bool FaultSpec::empty() const {
+  return !fc_mute_after_takeoff && !fc_drop_acks_at && !mcu_cut_at && !loc_drop_at &&
+         !loc_drop_after_takeoff && !loc_jump_at && !battery_soc && !jam_joint;
+}
+
+FaultSpec parseFaultSpec(const std::string& text) {
+  FaultSpec f;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    const std::size_t end = std::min(text.find(',', pos), text.size());
+    const std::string item = text.substr(pos, end - pos);
+    pos = end + 1;
+    if (item.empty()) continue;
+    const auto num = [&](const std::string& v) {
+      std::size_t used = 0;
+      double x = 0.0;
+      try {
+        x = std::stod(v, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != v.size() || v.empty() || !(x >= 0.0))
+        throw std::invalid_argument("fault '" + item + "': expected a non-negative number");
+      return x;
+    };
+    const auto at = item.find('@'), eq = item.find('=');
+    const std::string key = item.substr(0, std::min(at, eq));
+    if (at != std::string::npos) {
+      const std::string when = item.substr(at + 1);
+      const bool air = when.rfind("air+", 0) == 0;
+      const double t = num(air ? when.substr(4) : when);
+      if (key == "fc_mute" && air)
+        f.fc_mute_after_takeoff = t;
+      else if (key == "fc_drop_acks" && !air)
+        f.fc_drop_acks_at = t;
+      else if (key == "mcu_cut" && !air)
+        f.mcu_cut_at = t;
+      else if (key == "loc_drop")
+        (air ? f.loc_drop_after_takeoff : f.loc_drop_at) = t;
+      else if (key == "loc_jump" && !air)
+        f.loc_jump_at = t;
+      else
+        throw std::invalid_argument("unknown fault '" + item + "'");
+    } else if (eq != std::string::npos) {
+      const double v = num(item.substr(eq + 1));
+      if (key == "battery" && v <= 1.0)
+        f.battery_soc = v;
+      else if (key == "jam_joint" && v < robot::kJointCount)
+        f.jam_joint = static_cast<int>(v);
+      else
+        throw std::invalid_argument("unknown or out-of-range fault '" + item + "'");
+    } else {
+      throw std::invalid_argument("fault '" + item + "': expected NAME@TIME or NAME=VALUE");
+    }
+  }
+  return f;
+}
+
+}  // namespace morphnav::mission

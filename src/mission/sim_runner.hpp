@@ -1,0 +1,91 @@
+#pragma once
+// One simulated mission, wired the way the real robot is: sim::Simulation + SimArduCopter on
+// loopback UDP <-> the real ArduPilotClient; the simulated MCU firmware on a real pty <-> the
+// real MCU host driver over a SerialPort; SimPoseLocalization from ground truth. Everything is
+// stepped on the simulation's SimClock in one thread: far faster than real time, deterministic
+// for a seed.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mapping/scenario_maps.hpp"
+#include "mission/executive.hpp"
+#include "mission/sim_pose_localization.hpp"
+#include "planning/multimodal_planner.hpp"
+#include "world/scenario.hpp"
+
+namespace morphnav::mission {
+
+/// Injected faults. Times are simulated seconds; `*_after_takeoff` count from the first
+/// take-off.
+struct FaultSpec {
+  std::optional<double> fc_mute_after_takeoff;  ///< the autopilot stops sending (link lost)
+  std::optional<double> fc_drop_acks_at;        ///< the autopilot stops acknowledging
+  std::optional<double> mcu_cut_at;             ///< the serial line is cut both ways
+  std::optional<double> loc_drop_at;            ///< localization stops updating
+  std::optional<double> loc_drop_after_takeoff;
+  std::optional<double> loc_jump_at;  ///< localization jumps by 1 m
+  std::optional<double> battery_soc;  ///< initial state of charge, 0..1
+  std::optional<int> jam_joint;       ///< this joint ignores its targets (morph failure)
+  bool empty() const;
+};
+/// "fc_mute@air+5,mcu_cut@20,loc_drop@10,loc_drop@air+3,loc_jump@12,battery=0.19,jam_joint=0,
+/// fc_drop_acks@30". Throws std::invalid_argument naming the bad item.
+FaultSpec parseFaultSpec(const std::string& text);
+
+/// Maps and planners of one scenario, shared by the runs of several policies.
+class MissionWorld {
+ public:
+  explicit MissionWorld(world::Scenario scenario);
+  const world::Scenario& scenario() const { return scenario_; }
+  const mapping::ScenarioMaps& maps() const { return *maps_; }
+  /// Built on first use (the roadmap takes a fraction of a second).
+  const planning::MultiModalPlanner& multimodal();
+
+ private:
+  world::Scenario scenario_;
+  std::unique_ptr<mapping::ScenarioMaps> maps_;
+  std::unique_ptr<planning::MultiModalPlanner> mm_;
+};
+
+struct GoalResult {
+  GoalReport report;
+  double measured_j = 0.0;  ///< battery energy from the previous goal to this one
+};
+
+struct RunResult {
+  std::string policy;
+  std::string scenario;
+  std::string outcome;
+  std::vector<GoalResult> goals;
+  std::vector<Transition> transitions;
+  int morphs = 0;
+  double measured_ground_j = 0.0, measured_air_j = 0.0, measured_transition_j = 0.0;
+  double predicted_ground_j = 0.0, predicted_air_j = 0.0, predicted_transition_j = 0.0;
+  int collisions = 0;
+  std::vector<std::string> sim_failures;  ///< collision / fall / hard landing events
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  std::string trajectory_csv;
+  double measuredTotal() const {
+    return measured_ground_j + measured_air_j + measured_transition_j;
+  }
+  double predictedTotal() const {
+    return predicted_ground_j + predicted_air_j + predicted_transition_j;
+  }
+};
+
+struct RunOptions {
+  Policy policy = Policy::kGroundFirst;
+  std::uint64_t seed = 1;
+  FaultSpec faults;
+  ExecutiveParams executive;
+  double localization_sigma_m = 0.0;
+  double time_limit_s = 1800.0;  ///< simulated; a mission still running then has failed
+};
+
+RunResult runSimMission(MissionWorld& world, const RunOptions& options);
+
+}  // namespace morphnav::mission
