@@ -44,15 +44,51 @@ RoadmapNode groundNode(const MmPrmContext& ctx, const core::Vec3& p, int surface
   return n;
 }
 
+// C_f of a flight a -> b through the take-off points pa / pb (the vertical legs included).
+float flightEnergy(const MmPrmContext& ctx, const RoadmapNode& a, const core::Vec3& pa,
+                   const RoadmapNode& b, const core::Vec3& pb) {
+  const auto& e = *ctx.energy;
+  return static_cast<float>(e.flyingEdgeCost(a.position, pa) + e.flyingEdgeCost(pa, pb) +
+                            e.flyingEdgeCost(pb, b.position));
+}
+
+// AirMotionValidator::motionValid(pa, pb) (symmetric), answered without sphere tracing when the
+// clearance at either end already covers the whole sweep: between two points inside the field,
+// DistanceField::distance falls by at most their distance + sqrt(3) res (it is a voxel-centre
+// EDT less sqrt(3) res), so every point segmentClear would sample passes. Same answers, and in
+// open space most roadmap edges skip the trace.
+bool flightClear(const MmPrmContext& ctx, const core::Vec3& pa, float clear_a, const core::Vec3& pb,
+                 float clear_b) {
+  const auto& field = ctx.air->field();
+  const double need = ctx.air->radius() + (pb - pa).norm() + std::sqrt(3.0) * field.resolution() +
+                      1e-4;  // float rounding of the stored clearances
+  if (std::max(clear_a, clear_b) >= need && field.bounds().contains(pa) &&
+      field.bounds().contains(pb)) {
+    return true;
+  }
+  return ctx.air->motionValid(pa, pb);
+}
+
 // Directed edges between node i and node j in both directions; false when neither mode is valid.
-bool makeEdges(const MmPrmContext& ctx, const Roadmap& r, std::uint32_t i, std::uint32_t j,
+// `clearance`: DistanceField::distance at each node's air point.
+bool makeEdges(const MmPrmContext& ctx, const Roadmap& r, const std::vector<float>& clearance,
+               std::uint32_t i, std::uint32_t j,
                std::vector<std::pair<std::uint32_t, RoadmapEdge>>& out) {
   const RoadmapNode& a = r.nodes[i];
   const RoadmapNode& b = r.nodes[j];
   const float g_ab = driveCost(ctx, a, b);
   const float g_ba = std::isfinite(g_ab) ? driveCost(ctx, b, a) : kNoEdge;
-  const float f_ab = flightCost(ctx, a, b);
-  const float f_ba = std::isfinite(f_ab) ? flightCost(ctx, b, a) : kNoEdge;
+  // As flightCost() both ways, validating the (symmetric) motion once.
+  float f_ab = kNoEdge, f_ba = kNoEdge;
+  const bool can_fly =
+      (a.kind == NodeKind::kAir || a.landing) && (b.kind == NodeKind::kAir || b.landing);
+  if (can_fly) {
+    const core::Vec3 pa = airPoint(ctx, a), pb = airPoint(ctx, b);
+    if (flightClear(ctx, pa, clearance[i], pb, clearance[j])) {
+      f_ab = flightEnergy(ctx, a, pa, b, pb);
+      f_ba = flightEnergy(ctx, b, pb, a, pa);
+    }
+  }
   if (!std::isfinite(g_ab) && !std::isfinite(f_ab)) return false;
   out.push_back({i, {j, g_ab, f_ab}});
   out.push_back({j, {i, g_ba, f_ba}});
@@ -72,9 +108,7 @@ float flightCost(const MmPrmContext& ctx, const RoadmapNode& a, const RoadmapNod
   }
   const core::Vec3 pa = airPoint(ctx, a), pb = airPoint(ctx, b);
   if (!ctx.air->motionValid(pa, pb)) return kNoEdge;
-  const auto& e = *ctx.energy;
-  return static_cast<float>(e.flyingEdgeCost(a.position, pa) + e.flyingEdgeCost(pa, pb) +
-                            e.flyingEdgeCost(pb, b.position));
+  return flightEnergy(ctx, a, pa, b, pb);
 }
 
 float driveCost(const MmPrmContext& ctx, const RoadmapNode& a, const RoadmapNode& b) {
@@ -102,6 +136,10 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
   KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree.buildIndex();
   const double r2 = roadmap.radius * roadmap.radius;
+  std::vector<float> clearance(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    clearance[i] = static_cast<float>(ctx.air->field().distance(airPoint(ctx, roadmap.nodes[i])));
+  }
   threads = std::max(1, threads);
   std::vector<std::vector<std::pair<std::uint32_t, RoadmapEdge>>> parts(threads);
   auto work = [&](int t) {
@@ -114,7 +152,7 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
       for (const auto& [j, d2] : hits) {
         // Each new pair once: with an old node, or with a later new node.
         if (j == i || (j >= first_new && j < i)) continue;
-        makeEdges(ctx, roadmap, static_cast<std::uint32_t>(i), j, parts[t]);
+        makeEdges(ctx, roadmap, clearance, static_cast<std::uint32_t>(i), j, parts[t]);
       }
     }
   };
