@@ -11,5 +11,11 @@ target_include_directories(morphnav PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJEC
                                              ${PROJECT_SOURCE_DIR}/tests/planning)
 target_sources(morphnav PRIVATE cmd_map.cpp cmd_plan_ground.cpp cmd_plan.cpp)
 target_link_libraries(morphnav PRIVATE morphnav::mapping)
+# `bench mmprm` compares the roadmap builder with OMPL's PRM (Debian libompl-dev; links only
+# with Boost serialization / filesystem / system installed, see DESIGN.md).
+find_package(ompl REQUIRED)
+target_sources(morphnav PRIVATE bench/mmprm_bench.cpp)
+target_include_directories(morphnav SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
+target_link_libraries(morphnav PRIVATE ${OMPL_LIBRARIES} morphnav::world)
 target_sources(morphnav PRIVATE cmd_sim.cpp cmd_demo.cpp)
 target_link_libraries(morphnav PRIVATE morphnav::mission)

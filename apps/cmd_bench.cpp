@@ -18,6 +18,7 @@ struct BenchArgs {
 const std::map<std::string, std::vector<bench::BenchResult> (*)()>& suites() {
   static const std::map<std::string, std::vector<bench::BenchResult> (*)()> s = {
       {"ground", &bench::runGroundBench},
+      {"mmprm", &bench::runMmprmBench},
   };
   return s;
 }

@@ -28,5 +28,6 @@ struct BenchResult {
 double timeMs(const std::function<void()>& fn, int repeats = 3);
 
 std::vector<BenchResult> runGroundBench();
+std::vector<BenchResult> runMmprmBench();
 
 }  // namespace morphnav::bench
