@@ -377,12 +377,9 @@ void Executive::startNextLeg(const std::string& reason) {
   std::string why;
   switch (leg.kind) {
     case Leg::Kind::kDrive:
-      if (!startDriving(leg.target, why)) {
-        failGoal("no_path", why);
-        return;
-      }
       noteMode("ground");
       transition(State::kDriving, reason);
+      if (!startDriving(leg.target, why)) failGoal("no_path", why);  // sets the deadline
       break;
     case Leg::Kind::kMorph:
       morph_ticket_.reset();

@@ -83,7 +83,7 @@ void Executive::tickTakingOff() {
   reports_[goal_index_].predicted_air_j +=
       predictor_.flightJ(leg.takeoff_altitude, {carrot_path_.begin(), carrot_path_.end()});
   transition(State::kFlying, "reached take-off altitude");
-  deadline_ = now() + params_.motion_timeout_factor * expected + 30.0;
+  deadline_ = now() + params_.motion_timeout_factor * expected + params_.motion_timeout_margin_s;
   sendCarrot();
 }
 

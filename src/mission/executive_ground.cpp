@@ -40,7 +40,7 @@ bool Executive::startDriving(const core::Vec3& target, std::string& why) {
   drive_pred_length_ = polylineLength(drive_path_);
   map_changed_ = false;
   const double expected = drive_pred_length_ / profile_.ground.cruise_speed;
-  deadline_ = now() + params_.motion_timeout_factor * expected + 30.0;
+  deadline_ = now() + params_.motion_timeout_factor * expected + params_.motion_timeout_margin_s;
   return true;
 }
 

@@ -77,9 +77,10 @@ struct ExecutiveParams {
   double takeoff_timeout_s = 20.0;
   double landing_timeout_s = 40.0;
   double disarming_timeout_s = 15.0;
-  double holding_timeout_s = 30.0;     ///< link gone in the air: hold this long, then report
-  double motion_timeout_factor = 3.0;  ///< driving / flying: this x the expected time + 30 s
-  double stop_speed_mps = 0.02;        ///< "stopped" for morphing
+  double holding_timeout_s = 30.0;        ///< link gone in the air: hold this long, then report
+  double motion_timeout_factor = 3.0;     ///< driving / flying: this x the expected time
+  double motion_timeout_margin_s = 30.0;  ///< ... plus this
+  double stop_speed_mps = 0.02;           ///< "stopped" for morphing
 };
 
 }  // namespace morphnav::mission

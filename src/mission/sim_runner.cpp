@@ -170,7 +170,7 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
     }
   }
   // Let the last commands settle (wheels stop on the watchdog) before reading the battery.
-  for (int i = 0; i < 100; ++i) {
+  for (int i = 0; i < 400; ++i) {
     sim.step();
     pump();
   }
@@ -195,6 +195,12 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
   out.sim_time_s = sim.time();
   out.wall_time_s = wall.now() - wall_start;
   out.trajectory_csv = sim.trajectoryCsv();
+  const sim::AirState air = sim.vehicle().airState();
+  out.final_position = sim.vehicle().pose().position;
+  out.final_speed = sim.vehicle().velocity().norm();
+  out.final_landed = air.landed;
+  out.final_armed = air.armed;
+  out.final_configuration = sim.vehicle().morphState().configuration;
   return out;
 }
 

@@ -69,6 +69,12 @@ struct RunResult {
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
   std::string trajectory_csv;
+  // Ground truth at the end (after 2 s of settling): where the safe state left the robot.
+  core::Vec3 final_position = core::Vec3::Zero();
+  double final_speed = 0.0;
+  bool final_landed = true;
+  bool final_armed = false;
+  std::optional<robot::LocomotionMode> final_configuration;
   double measuredTotal() const {
     return measured_ground_j + measured_air_j + measured_transition_j;
   }
