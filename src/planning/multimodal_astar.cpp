@@ -21,7 +21,10 @@ bool acceptsGoal(GoalMode m, bool air) {
 
 QueryGraph::QueryGraph(const Roadmap& roadmap, const MmPrmContext& ctx,
                        const MultiModalQuery& query)
-    : roadmap_(&roadmap), ctx_(&ctx) {
+    : roadmap_(&roadmap),
+      ctx_(&ctx),
+      morph_to_uas_(ctx.energy->transitionCost(LocomotionMode::kGround, LocomotionMode::kAir)),
+      morph_to_ugv_(ctx.energy->transitionCost(LocomotionMode::kAir, LocomotionMode::kGround)) {
   const core::Vec3 pts[2] = {query.start, query.goal};
   const char* names[2] = {"start", "goal"};
   for (int k = 0; k < 2; ++k) {
@@ -66,32 +69,6 @@ QueryGraph::QueryGraph(const Roadmap& roadmap, const MmPrmContext& ctx,
   for (std::size_t i = 0; i < roadmap.size(); ++i)
     into_offsets_[i + 1] += into_offsets_[i];
   into_extra_ = std::move(into);  // already sorted by `from` (scan order)
-}
-
-void QueryGraph::forEachEdge(std::uint32_t node, bool air,
-                             const std::function<void(std::uint32_t, bool, double)>& fn) const {
-  const RoadmapNode& n = this->node(node);
-  const auto& energy = *ctx_->energy;
-  // Morphing in place at a landing spot.
-  if (n.kind == NodeKind::kGround && n.landing) {
-    fn(node, !air,
-       air ? energy.transitionCost(LocomotionMode::kAir, LocomotionMode::kGround)
-           : energy.transitionCost(LocomotionMode::kGround, LocomotionMode::kAir));
-  }
-  auto visit = [&](const RoadmapEdge& e) {
-    const float c = air ? e.air_cost : e.ground_cost;
-    if (std::isfinite(c)) fn(e.to, air, c);
-  };
-  if (node < roadmap_->size()) {
-    for (const RoadmapEdge* e = roadmap_->begin(node); e != roadmap_->end(node); ++e)
-      visit(*e);
-    for (std::uint32_t k = into_offsets_[node]; k < into_offsets_[node + 1]; ++k) {
-      visit(into_extra_[k].second);
-    }
-  } else if (node == startNode()) {
-    for (const auto& e : extra_edges_[0])
-      visit(e);
-  }
 }
 
 double multiModalHeuristic(const QueryGraph& graph, const MultiModalQuery& query,

@@ -37,8 +37,29 @@ class QueryGraph {
     return i < roadmap_->size() ? roadmap_->nodes[i] : extra_[i - roadmap_->size()];
   }
   /// Calls fn(to_node, to_mode_is_air, cost) for every transition out of (node, mode).
-  void forEachEdge(std::uint32_t node, bool air,
-                   const std::function<void(std::uint32_t, bool, double)>& fn) const;
+  /// A template so the search's relaxation inlines (it runs ~200 times per expansion).
+  template <typename Fn>
+  void forEachEdge(std::uint32_t node, bool air, Fn&& fn) const {
+    const RoadmapNode& n = this->node(node);
+    if (n.kind == NodeKind::kGround && n.landing)
+      fn(node, !air, air ? morph_to_ugv_ : morph_to_uas_);
+    auto visit = [&](const RoadmapEdge& e) {
+      const float c = air ? e.air_cost : e.ground_cost;
+      if (c != kNoEdge) fn(e.to, air, static_cast<double>(c));
+    };
+    if (node < roadmap_->size()) {
+      const auto& adj = roadmap_->adjacency(air);
+      for (std::uint32_t k = adj.offsets[node]; k < adj.offsets[node + 1]; ++k) {
+        fn(adj.edges[k].to, air, static_cast<double>(adj.edges[k].cost));
+      }
+      for (std::uint32_t k = into_offsets_[node]; k < into_offsets_[node + 1]; ++k) {
+        visit(into_extra_[k].second);
+      }
+    } else if (node == startNode()) {
+      for (const auto& e : extra_edges_[0])
+        visit(e);
+    }
+  }
   const MmPrmContext& context() const { return *ctx_; }
 
  private:
@@ -48,6 +69,7 @@ class QueryGraph {
   std::vector<RoadmapEdge> extra_edges_[2];                        // out of start / goal
   std::vector<std::pair<std::uint32_t, RoadmapEdge>> into_extra_;  // roadmap node -> start/goal
   std::vector<std::uint32_t> into_offsets_;  // CSR over into_extra_ by roadmap node
+  double morph_to_uas_ = 0.0, morph_to_ugv_ = 0.0;
 };
 
 struct MultiModalSearch {

@@ -55,6 +55,22 @@ void Roadmap::setEdges(std::vector<std::pair<std::uint32_t, RoadmapEdge>> direct
   }
   for (std::size_t i = 0; i < nodes.size(); ++i)
     offsets[i + 1] += offsets[i];
+  rebuildModeAdjacency();
+}
+
+void Roadmap::rebuildModeAdjacency() {
+  for (bool air : {false, true}) {
+    ModeAdjacency& m = air ? air_ : ground_;
+    m.offsets.assign(nodes.size() + 1, 0);
+    m.edges.clear();
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      for (const RoadmapEdge* e = begin(i); e != end(i); ++e) {
+        const float c = air ? e->air_cost : e->ground_cost;
+        if (std::isfinite(c)) m.edges.push_back({e->to, c});
+      }
+      m.offsets[i + 1] = static_cast<std::uint32_t>(m.edges.size());
+    }
+  }
 }
 
 void Roadmap::save(const std::filesystem::path& path) const {
@@ -136,6 +152,7 @@ Roadmap Roadmap::load(const std::filesystem::path& path) {
       throw RoadmapFileError(path.string() + ": corrupt edge record");
     }
   }
+  r.rebuildModeAdjacency();
   return r;
 }
 

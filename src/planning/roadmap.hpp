@@ -55,6 +55,23 @@ class Roadmap {
   /// Builds the CSR arrays from directed (from, edge) pairs; sorts for determinism.
   void setEdges(std::vector<std::pair<std::uint32_t, RoadmapEdge>> directed);
 
+  /// Per-mode adjacency derived from `edges` (only the valid edges of that mode), so a search
+  /// in one mode never walks the other mode's edges. Rebuilt by setEdges() and load().
+  struct ModeEdge {
+    std::uint32_t to;
+    float cost;
+  };
+  struct ModeAdjacency {
+    std::vector<std::uint32_t> offsets{0};
+    std::vector<ModeEdge> edges;
+  };
+  const ModeAdjacency& adjacency(bool air) const { return air ? air_ : ground_; }
+  void rebuildModeAdjacency();
+
+ private:
+  ModeAdjacency ground_, air_;
+
+ public:
   /// Binary file (magic "MNRM", version 1, little-endian). load() validates every field and
   /// throws RoadmapFileError for truncated, corrupt or foreign files.
   void save(const std::filesystem::path& path) const;
