@@ -190,8 +190,18 @@ bool Executive::checkFailsafes() {
   const bool loc_handled = checkLocalization();
   if (loc_handled) return true;
   const auto& fs = ctx_.fc->state();
-  // Flight-controller link lost while airborne: command LAND (it may still get through).
+  // Flight-controller link lost while airborne. A LAND where it is may come down on an
+  // obstacle (over the wall); in cruise, finish the planned (clear) flight on our own
+  // localization and LAND at its landing point; otherwise LAND at once. Both go out even when
+  // the autopilot is not heard (the loss may be one way).
   if (airborne() && !fs.connected && failsafe_ != "fc_link_lost") {
+    if (state_ == State::kFlying && pose_) {
+      failsafe_ = "fc_link_lost";
+      log_.push_back({now(), state_, state_,
+                      "flight-controller link lost in the air: continuing to the planned "
+                      "landing point, then LAND"});
+      return false;
+    }
     landNow("fc_link_lost", "flight-controller link lost in the air");
     return true;
   }

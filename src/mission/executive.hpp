@@ -142,6 +142,9 @@ class Executive {
 
   // Localization bookkeeping.
   std::optional<robot::PoseEstimate> pose_;
+  std::optional<double> still_since_;  ///< touchdown confirmation without the autopilot
+  /// Elevation of the drivable surface under p (costmap), or p.z() when there is none.
+  double surfaceHeightUnder(const core::Vec3& p) const;
   std::optional<robot::PoseEstimate> last_good_;
   std::optional<core::Vec3> prev_pos_;
   double loc_bad_since_ = -1e9;

@@ -120,14 +120,26 @@ void Executive::tickFlying() {
   }
   sendCarrot();
   const auto& fs = ctx_.fc->state();
-  if (carrot_s_ < carrot_length_ || !fs.position) return;
-  const core::Vec3 err = *fs.position - carrot_path_.back();
+  // Arrival from the autopilot's position, or from our localization when the link is lost.
+  std::optional<core::Vec3> pos = fs.position;
+  core::Vec3 vel = fs.velocity;
+  if (!fs.connected && pose_) pos = pose_->pose.position, vel = pose_->velocity;
+  if (carrot_s_ < carrot_length_ || !pos) return;
+  const core::Vec3 err = *pos - carrot_path_.back();
   if (err.head<2>().norm() > params_.arrival_xy_m || std::abs(err.z()) > params_.arrival_z_m ||
-      fs.velocity.norm() > params_.arrival_speed_mps)
+      vel.norm() > params_.arrival_speed_mps)
     return;
   cmd_ = ctx_.fc->land();
   land_sent_ = true;
   transition(State::kLanding, "arrived above the landing point");
+}
+
+double Executive::surfaceHeightUnder(const core::Vec3& p) const {
+  const auto& map = ctx_.maps->costmap.costmap();
+  int mx = 0, my = 0;
+  if (!map.worldToMap(p.x(), p.y(), mx, my)) return p.z();
+  const float z = map.elevation(mx, my);
+  return std::isfinite(z) ? static_cast<double>(z) : p.z();
 }
 
 void Executive::tickLanding() {
@@ -141,7 +153,24 @@ void Executive::tickLanding() {
       if (!fs.connected) cmd_.reset();
     }
   }
-  if (!fs.connected) return;  // the deadline turns this into holding-and-report
+  if (!fs.connected) {
+    // LAND went out anyway (a link may fail one way). Without the autopilot's landed state,
+    // confirm the touchdown from localization: at the surface and still. Otherwise the deadline
+    // turns this into holding-and-report.
+    if (!pose_) return;
+    const core::Vec3 p = pose_->pose.position;
+    const double surface = surfaceHeightUnder(p);
+    const bool down = p.z() - surface < 0.1 && pose_->velocity.norm() < 0.05;
+    if (!down) {
+      still_since_.reset();
+      return;
+    }
+    if (!still_since_) still_since_ = now();
+    if (now() - *still_since_ < 2.0) return;
+    abort(failsafe_.empty() ? "fc_link_lost" : failsafe_,
+          "landed (confirmed by localization; no autopilot link)");
+    return;
+  }
   if (fs.landed != robot::LandedState::kOnGround) return;
   cmd_.reset();
   cmd_stage_ = 0;

@@ -39,16 +39,16 @@ void expectOnTheGroundDisarmed(const mission::RunResult& r) {
 
 }  // namespace
 
-TEST(Failsafes, FlightControllerLinkGoneInTheAirCommandsLandThenHoldsAndReports) {
+TEST(Failsafes, FlightControllerLinkLostInTheAirLandsAtThePlannedLandingPoint) {
   const auto r = runWith("fc_mute@air+3");
   EXPECT_EQ(r.outcome, "aborted:fc_link_lost");
   EXPECT_TRUE(loggedReason(r, "flight-controller link lost in the air"));
-  // LAND mode was commanded, but the client holds commands while there is no autopilot link,
-  // so with the link gone entirely nothing reaches the vehicle: the autopilot keeps holding its
-  // last guided set-point, and the executive holds and reports instead of claiming a landing.
-  EXPECT_TRUE(loggedReason(r, "landing not confirmed: holding, reporting"));
-  EXPECT_FALSE(r.final_landed);
-  EXPECT_LT(r.final_speed, 0.2);  // hovering in place, not drifting or falling
+  // The autopilot is silent but still listens (the fault mutes its side): LAND goes out even
+  // without a heartbeat, the vehicle lands, and the executive confirms the touchdown from
+  // localization.
+  EXPECT_TRUE(loggedReason(r, "landed (confirmed by localization; no autopilot link)"));
+  EXPECT_TRUE(r.final_landed);
+  EXPECT_LT(r.final_speed, 0.05);
   EXPECT_EQ(r.collisions, 0);
   EXPECT_TRUE(r.sim_failures.empty());
 }

@@ -221,9 +221,10 @@ void ArdupilotClient::onConnected() {
   next_origin_ns_ = clock_.nowNs();
 }
 
-CommandTicket ArdupilotClient::enqueue(std::uint16_t command, std::array<float, 7> p,
-                                       bool internal) {
+CommandTicket ArdupilotClient::enqueue(std::uint16_t command, std::array<float, 7> p, bool internal,
+                                       bool urgent) {
   PendingCommand c;
+  c.urgent = urgent;
   c.ticket = internal ? 0 : next_ticket_++;
   c.msg.command = command;
   c.msg.param1 = p[0], c.msg.param2 = p[1], c.msg.param3 = p[2], c.msg.param4 = p[3];
@@ -233,7 +234,15 @@ CommandTicket ArdupilotClient::enqueue(std::uint16_t command, std::array<float, 
     if (status_.size() >= kMaxStoredStatuses) status_.erase(status_.begin());
     status_[c.ticket] = {CommandState::kPending, ""};
   }
-  queue_.push_back(c);
+  if (urgent) {
+    // Ahead of everything not yet sent (a command already in flight keeps its place).
+    auto pos = queue_.begin();
+    while (pos != queue_.end() && (pos->attempts > 0 || pos->urgent))
+      ++pos;
+    queue_.insert(pos, c);
+  } else {
+    queue_.push_back(c);
+  }
   serviceCommands();
   return c.ticket;
 }
@@ -244,7 +253,9 @@ void ArdupilotClient::serviceCommands() {
   const std::int64_t timeout = core::secondsToNs(cfg_.command_timeout_s);
   while (!queue_.empty()) {
     PendingCommand& c = queue_.front();
-    if (c.attempts == 0 && !state_.connected) {
+    // Silence from the autopilot may be a one-way loss: a LAND still goes out (with retries),
+    // everything else waits for the link.
+    if (c.attempts == 0 && !state_.connected && !c.urgent) {
       if (now - c.created_ns >= timeout * (cfg_.command_retries + 1)) {
         finishFront(CommandState::kTimedOut, "no autopilot link");
         continue;
@@ -308,7 +319,7 @@ CommandTicket ArdupilotClient::setGuided() {
 }
 CommandTicket ArdupilotClient::setLandMode() {
   return enqueue(mav_cmd::kDoSetMode,
-                 {mode_flag::kCustomModeEnabled, copter_mode::kLand, 0, 0, 0, 0, 0});
+                 {mode_flag::kCustomModeEnabled, copter_mode::kLand, 0, 0, 0, 0, 0}, false, true);
 }
 CommandTicket ArdupilotClient::arm() {
   return enqueue(mav_cmd::kComponentArmDisarm, {1, 0, 0, 0, 0, 0, 0});
@@ -320,7 +331,7 @@ CommandTicket ArdupilotClient::takeoff(double altitude_m) {
   return enqueue(mav_cmd::kNavTakeoff, {0, 0, 0, 0, 0, 0, static_cast<float>(altitude_m)});
 }
 CommandTicket ArdupilotClient::land() {
-  return enqueue(mav_cmd::kNavLand, {0, 0, 0, 0, 0, 0, 0});
+  return enqueue(mav_cmd::kNavLand, {0, 0, 0, 0, 0, 0, 0}, false, true);
 }
 
 void ArdupilotClient::goTo(const core::Vec3& position, std::optional<double> yaw) {

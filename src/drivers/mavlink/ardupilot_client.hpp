@@ -82,12 +82,13 @@ class ArdupilotClient final : public robot::FlightController {
     robot::CommandTicket ticket = 0;  ///< 0: internal (stream requests)
     CommandLong msg;
     int attempts = 0;
+    bool urgent = false;  ///< sent even while no autopilot heartbeat is heard (LAND)
     std::int64_t created_ns = 0;
     std::int64_t deadline_ns = 0;
   };
 
   robot::CommandTicket enqueue(std::uint16_t command, std::array<float, 7> params,
-                               bool internal = false);
+                               bool internal = false, bool urgent = false);
   void handle(const Message& m);
   void onHeartbeat(const Message& m, const Heartbeat& hb);
   void onAck(const CommandAck& ack);
