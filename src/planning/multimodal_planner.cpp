@@ -1,6 +1,6 @@
 #include "planning/multimodal_planner.hpp"
+#include "core/clock.hpp"
 
-#include <chrono>
 #include <stdexcept>
 
 namespace morphnav::planning {
@@ -29,9 +29,9 @@ MultiModalPlanner::MultiModalPlanner(const world::Scenario& scenario,
 }
 
 double MultiModalPlanner::build() {
-  const auto t0 = std::chrono::steady_clock::now();
+  const core::RealClock stopwatch;  // measures computation time only
   roadmap_ = buildMmPrm(ctx_, params_);
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return stopwatch.now() * 1e3;
 }
 
 MultiModalPlan MultiModalPlanner::plan(const MultiModalQuery& query, bool smooth) const {

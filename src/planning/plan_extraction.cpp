@@ -1,10 +1,10 @@
 // From a multi-modal search result to plan segments, with per-mode shortcut smoothing.
 
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
+#include "core/clock.hpp"
 #include "planning/multimodal_astar.hpp"
 
 namespace morphnav::planning {
@@ -197,7 +197,7 @@ MultiModalPlan extractPlan(const QueryGraph& graph, const MultiModalSearch& sear
 
 MultiModalPlan planMultiModal(const Roadmap& roadmap, const MmPrmContext& ctx,
                               const MultiModalQuery& query, bool smooth) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const core::RealClock stopwatch;  // measures computation time only
   MultiModalPlan plan;
   try {
     const QueryGraph graph(roadmap, ctx, query);
@@ -206,8 +206,7 @@ MultiModalPlan planMultiModal(const Roadmap& roadmap, const MmPrmContext& ctx,
     plan.feasible = false;
     plan.reason = e.what();
   }
-  plan.plan_time_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  plan.plan_time_ms = stopwatch.now() * 1e3;
   return plan;
 }
 
