@@ -33,8 +33,8 @@ void BM_CastArenaMission(benchmark::State& state) {
   state.counters["sim_s_per_run"] = sim_s / static_cast<double>(state.iterations());
   // Simulated seconds per wall second (>= 100 is the target).
   state.counters["real_time_factor"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
-  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps),
-                                                     benchmark::Counter::kIsRate);
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_CastArenaMission)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
