@@ -1,5 +1,7 @@
 #include "control/footprint_checker.hpp"
 
+#include "mapping/costmap_builder.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -9,10 +11,11 @@ namespace morphnav::control {
 
 std::uint8_t inflationCostAt(double distance, double inscribed_radius, double inflation_radius,
                              double decay) {
-  if (distance <= 0.0) return mapping::kLethalObstacle;
-  if (distance <= inscribed_radius) return mapping::kInscribedInflatedObstacle;
-  if (distance > inflation_radius) return mapping::kFreeSpace;
-  return static_cast<std::uint8_t>(252.0 * std::exp(-decay * (distance - inscribed_radius)));
+  mapping::CostmapParams p;  // the costmap's own inflation function, not a copy of it
+  p.inscribed_radius = inscribed_radius;
+  p.inflation_radius = inflation_radius;
+  p.cost_scaling = decay;
+  return mapping::inflationCost(distance, p);
 }
 
 FootprintChecker::FootprintChecker(const robot::BoxSize& footprint, double resolution,
