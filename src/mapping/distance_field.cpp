@@ -73,6 +73,18 @@ DistanceField DistanceField::fromMap(const OccupancyMap& map, const core::Aabb& 
   for (float& d : f.dist_) {
     if (d != edt::kInf) d = std::sqrt(d) * resf;
   }
+  f.bx_ = (f.nx_ + kBlock - 1) / kBlock;
+  f.by_ = (f.ny_ + kBlock - 1) / kBlock;
+  f.bz_ = (f.nz_ + kBlock - 1) / kBlock;
+  f.block_min_.assign(std::size_t(f.bx_) * f.by_ * f.bz_, edt::kInf);
+  for (int k = 0; k < f.nz_; ++k) {
+    for (int j = 0; j < f.ny_; ++j) {
+      float* row = &f.block_min_[(std::size_t(k / kBlock) * f.by_ + j / kBlock) * f.bx_];
+      const float* d = &f.dist_[f.index(0, j, k)];
+      for (int i = 0; i < f.nx_; ++i)
+        row[i / kBlock] = std::min(row[i / kBlock], d[i]);
+    }
+  }
   return f;
 }
 
@@ -95,7 +107,49 @@ double DistanceField::distance(const core::Vec3& p) const {
   return std::max(0.0, d - std::sqrt(3.0) * resolution_);
 }
 
+bool DistanceField::blocksClear(const core::Vec3& a, const core::Vec3& b, double radius) const {
+  if (block_min_.empty() || !bounds_.contains(a) || !bounds_.contains(b)) return false;
+  const double need = radius + std::sqrt(3.0) * resolution_;
+  // Block coordinates as cellOf() computes voxel ones (u = (p - origin) / res), divided by the
+  // block size, which is exact in binary floating point: floor(u / 4) = floor(u) / 4.
+  const core::Vec3 ua = (a - origin_) / resolution_ / kBlock;
+  const core::Vec3 ub = (b - origin_) / resolution_ / kBlock;
+  const int nb[3] = {bx_, by_, bz_};
+  int c[3], last[3], step[3];
+  double t_max[3], t_delta[3];
+  for (int d = 0; d < 3; ++d) {
+    c[d] = std::clamp(int(std::floor(ua[d])), 0, nb[d] - 1);
+    last[d] = std::clamp(int(std::floor(ub[d])), 0, nb[d] - 1);
+    const double dir = ub[d] - ua[d];
+    if (dir > 0.0) {
+      step[d] = 1;
+      t_delta[d] = 1.0 / dir;
+      t_max[d] = (std::floor(ua[d]) + 1.0 - ua[d]) * t_delta[d];
+    } else if (dir < 0.0) {
+      step[d] = -1;
+      t_delta[d] = -1.0 / dir;
+      t_max[d] = (ua[d] - std::floor(ua[d])) * t_delta[d];
+    } else {
+      step[d] = 0;
+      t_delta[d] = t_max[d] = std::numeric_limits<double>::infinity();
+    }
+  }
+  // Amanatides-Woo traversal; at most one block per axis crossing, so it always terminates.
+  for (int guard = bx_ + by_ + bz_ + 3; guard > 0; --guard) {
+    if (block_min_[(std::size_t(c[2]) * by_ + c[1]) * bx_ + c[0]] < need) return false;
+    if (c[0] == last[0] && c[1] == last[1] && c[2] == last[2]) return true;
+    const int ax =
+        t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    if (t_max[ax] > 1.0) return true;
+    c[ax] += step[ax];
+    if (c[ax] < 0 || c[ax] >= nb[ax]) return false;
+    t_max[ax] += t_delta[ax];
+  }
+  return false;
+}
+
 bool DistanceField::segmentClear(const core::Vec3& a, const core::Vec3& b, double radius) const {
+  if (blocksClear(a, b, radius)) return true;
   const core::Vec3 ab = b - a;
   const double len = ab.norm();
   const core::Vec3 dir = len > 0.0 ? core::Vec3(ab / len) : core::Vec3::Zero();

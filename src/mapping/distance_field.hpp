@@ -42,8 +42,15 @@ class DistanceField {
   /// Distance between p's voxel centre and the nearest occupied voxel centre (the raw EDT).
   double voxelDistance(const core::Vec3& p) const;
   /// True when a sphere of `radius` swept from a to b stays clear of every occupied voxel
-  /// (sphere tracing on distance(); steps of at least res/4).
+  /// (sphere tracing on distance(); steps of at least res/4). Cost: a segment through open
+  /// space is usually decided by blocksClear() in ~10 reads of a small cached array; only
+  /// segments that pass near obstacles are traced (about one field read per step, and steps
+  /// shrink to res/4 where the clearance is close to `radius`).
   bool segmentClear(const core::Vec3& a, const core::Vec3& b, double radius) const;
+  /// Sufficient condition for segmentClear(): every 4×4×4-voxel block the segment crosses
+  /// (exact block traversal) has all its voxel distances at least radius + sqrt(3) res, so
+  /// distance() is at least `radius` at every point of the segment. False means "unknown".
+  bool blocksClear(const core::Vec3& a, const core::Vec3& b, double radius) const;
 
  private:
   bool cellOf(const core::Vec3& p, int& i, int& j, int& k) const;
@@ -56,6 +63,11 @@ class DistanceField {
   core::Vec3 origin_ = core::Vec3::Zero();  // corner of voxel (0, 0, 0)
   int nx_ = 0, ny_ = 0, nz_ = 0;
   std::vector<float> dist_;  // metres, voxel centre to nearest occupied voxel centre
+  // Minimum of dist_ over each kBlock^3 block: segments through open space are certified
+  // block by block instead of traced (the block grid is 1/64 of the field, so it stays cached).
+  static constexpr int kBlock = 4;
+  int bx_ = 0, by_ = 0, bz_ = 0;
+  std::vector<float> block_min_;
 };
 
 }  // namespace morphnav::mapping

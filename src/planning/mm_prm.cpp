@@ -53,46 +53,53 @@ float flightEnergy(const MmPrmContext& ctx, const RoadmapNode& a, const core::Ve
 }
 
 // AirMotionValidator::motionValid(pa, pb) (symmetric), answered without sphere tracing when the
-// clearance at either end already covers the whole sweep: between two points inside the field,
+// clearances at the two ends already cover the whole sweep. Between two points inside the field,
 // DistanceField::distance falls by at most their distance + sqrt(3) res (it is a voxel-centre
-// EDT less sqrt(3) res), so every point segmentClear would sample passes. Same answers, and in
-// open space most roadmap edges skip the trace.
+// EDT less sqrt(3) res), so at a point t along the segment it is at least
+// max(clear_a - t, clear_b - (len - t)) - sqrt(3) res; when the minimum of that over the segment
+// is at least the UAS radius, every point segmentClear could sample passes. Same answers as the
+// trace (the OMPL benchmark checks the edge sets are identical), and in open space most roadmap
+// edges are decided by these two stored clearances alone.
 bool flightClear(const MmPrmContext& ctx, const core::Vec3& pa, float clear_a, const core::Vec3& pb,
                  float clear_b) {
   const auto& field = ctx.air->field();
-  const double need = ctx.air->radius() + (pb - pa).norm() + std::sqrt(3.0) * field.resolution() +
-                      1e-4;  // float rounding of the stored clearances
-  if (std::max(clear_a, clear_b) >= need && field.bounds().contains(pa) &&
-      field.bounds().contains(pb)) {
+  const double len = (pb - pa).norm();
+  const double t = std::clamp(0.5 * (clear_a - clear_b + len), 0.0, len);
+  const double lower = std::max(clear_a - t, clear_b - (len - t)) -
+                       std::sqrt(3.0) * field.resolution() - 1e-4;  // float-rounded clearances
+  if (lower >= ctx.air->radius() && field.bounds().contains(pa) && field.bounds().contains(pb)) {
     return true;
   }
   return ctx.air->motionValid(pa, pb);
 }
 
-// Directed edges between node i and node j in both directions; false when neither mode is valid.
+// The costs of one neighbour pair (i, j), both directions; j is the neighbour of the owner i.
+struct PairCosts {
+  std::uint32_t j = 0;
+  float ground_ij = kNoEdge, ground_ji = kNoEdge, air_ij = kNoEdge, air_ji = kNoEdge;
+};
+
+// Both directions' costs of the pair; false when neither mode is valid.
 // `clearance`: DistanceField::distance at each node's air point.
-bool makeEdges(const MmPrmContext& ctx, const Roadmap& r, const std::vector<float>& clearance,
-               std::uint32_t i, std::uint32_t j,
-               std::vector<std::pair<std::uint32_t, RoadmapEdge>>& out) {
+bool pairCosts(const MmPrmContext& ctx, const Roadmap& r, const std::vector<float>& clearance,
+               std::uint32_t i, std::uint32_t j, PairCosts& out) {
   const RoadmapNode& a = r.nodes[i];
   const RoadmapNode& b = r.nodes[j];
-  const float g_ab = driveCost(ctx, a, b);
-  const float g_ba = std::isfinite(g_ab) ? driveCost(ctx, b, a) : kNoEdge;
+  out.j = j;
+  out.ground_ij = driveCost(ctx, a, b);
+  out.ground_ji = std::isfinite(out.ground_ij) ? driveCost(ctx, b, a) : kNoEdge;
   // As flightCost() both ways, validating the (symmetric) motion once.
-  float f_ab = kNoEdge, f_ba = kNoEdge;
+  out.air_ij = out.air_ji = kNoEdge;
   const bool can_fly =
       (a.kind == NodeKind::kAir || a.landing) && (b.kind == NodeKind::kAir || b.landing);
   if (can_fly) {
     const core::Vec3 pa = airPoint(ctx, a), pb = airPoint(ctx, b);
     if (flightClear(ctx, pa, clearance[i], pb, clearance[j])) {
-      f_ab = flightEnergy(ctx, a, pa, b, pb);
-      f_ba = flightEnergy(ctx, b, pb, a, pa);
+      out.air_ij = flightEnergy(ctx, a, pa, b, pb);
+      out.air_ji = flightEnergy(ctx, b, pb, a, pa);
     }
   }
-  if (!std::isfinite(g_ab) && !std::isfinite(f_ab)) return false;
-  out.push_back({i, {j, g_ab, f_ab}});
-  out.push_back({j, {i, g_ba, f_ba}});
-  return true;
+  return std::isfinite(out.ground_ij) || std::isfinite(out.air_ij);
 }
 
 }  // namespace
@@ -132,6 +139,7 @@ RoadmapNode classifyPoint(const MmPrmContext& ctx, const core::Vec3& p) {
 
 void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_new, int threads) {
   const std::size_t n = roadmap.nodes.size();
+  if (first_new >= n) return;
   NodeCloud cloud{&roadmap.nodes};
   KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree.buildIndex();
@@ -140,20 +148,34 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
   for (std::size_t i = 0; i < n; ++i) {
     clearance[i] = static_cast<float>(ctx.air->field().distance(airPoint(ctx, roadmap.nodes[i])));
   }
+  // 1. Every new pair once, owned by its new node i: with an old node, or with a later new node.
+  //    The pairs of node i are contiguous in its thread's list: [span[i].first, span[i].second).
   threads = std::max(1, threads);
-  std::vector<std::vector<std::pair<std::uint32_t, RoadmapEdge>>> parts(threads);
+  std::vector<std::vector<PairCosts>> pairs(static_cast<std::size_t>(threads));
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> span(n, {0, 0});
   auto work = [&](int t) {
     std::vector<std::pair<std::uint32_t, double>> hits;
     nanoflann::SearchParams sp;
     sp.sorted = false;
-    for (std::size_t i = first_new + t; i < n; i += threads) {
+    auto& out = pairs[static_cast<std::size_t>(t)];
+    for (std::size_t i = first_new + static_cast<std::size_t>(t); i < n;
+         i += static_cast<std::size_t>(threads)) {
       hits.clear();
       tree.radiusSearch(roadmap.nodes[i].position.data(), r2, hits, sp);
-      for (const auto& [j, d2] : hits) {
-        // Each new pair once: with an old node, or with a later new node.
-        if (j == i || (j >= first_new && j < i)) continue;
-        makeEdges(ctx, roadmap, clearance, static_cast<std::uint32_t>(i), j, parts[t]);
+      span[i].first = static_cast<std::uint32_t>(out.size());
+      // Room for this thread's remaining nodes at this node's density (one growth at most).
+      if (out.capacity() - out.size() < hits.size()) {
+        out.reserve(out.size() +
+                    hits.size() * ((n - i) / static_cast<std::size_t>(threads) + 1) / 2);
       }
+      PairCosts c;
+      for (const auto& [j, d2] : hits) {
+        if (j == i || (j >= first_new && j < i)) continue;
+        if (pairCosts(ctx, roadmap, clearance, static_cast<std::uint32_t>(i), j, c)) {
+          out.push_back(c);
+        }
+      }
+      span[i].second = static_cast<std::uint32_t>(out.size());
     }
   };
   std::vector<std::thread> pool;
@@ -163,15 +185,40 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
   for (auto& th : pool)
     th.join();
 
-  std::vector<std::pair<std::uint32_t, RoadmapEdge>> all;
-  for (std::size_t i = 0; i + 1 < roadmap.offsets.size(); ++i) {
-    for (const RoadmapEdge* e = roadmap.begin(i); e != roadmap.end(i); ++e) {
-      all.push_back({static_cast<std::uint32_t>(i), *e});
+  // 2. CSR straight from the pair lists (no sort): old edges first, then the new pairs in owner
+  //    order, so the adjacency does not depend on the thread count.
+  auto pairsOf = [&](std::size_t i) {
+    const auto& v = pairs[(i - first_new) % static_cast<std::size_t>(threads)];
+    return std::pair{v.data() + span[i].first, v.data() + span[i].second};
+  };
+  std::vector<std::uint32_t> offsets(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i + 1 < roadmap.offsets.size())
+      offsets[i + 1] += roadmap.offsets[i + 1] - roadmap.offsets[i];
+  }
+  for (std::size_t i = first_new; i < n; ++i) {
+    const auto [b, e] = pairsOf(i);
+    offsets[i + 1] += static_cast<std::uint32_t>(e - b);
+    for (const PairCosts* p = b; p != e; ++p)
+      ++offsets[p->j + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    offsets[i + 1] += offsets[i];
+  std::vector<RoadmapEdge> edges(offsets[n]);
+  std::vector<std::uint32_t> cursor(offsets.begin(), offsets.end() - 1);
+  for (std::size_t i = 0; i + 1 < roadmap.offsets.size() && i < n; ++i) {
+    for (const RoadmapEdge* e = roadmap.begin(i); e != roadmap.end(i); ++e)
+      edges[cursor[i]++] = *e;
+  }
+  for (std::size_t i = first_new; i < n; ++i) {
+    const auto [b, e] = pairsOf(i);
+    const auto from = static_cast<std::uint32_t>(i);
+    for (const PairCosts* p = b; p != e; ++p) {
+      edges[cursor[i]++] = {p->j, p->ground_ij, p->air_ij};
+      edges[cursor[p->j]++] = {from, p->ground_ji, p->air_ji};
     }
   }
-  for (auto& p : parts)
-    all.insert(all.end(), p.begin(), p.end());
-  roadmap.setEdges(std::move(all));
+  roadmap.setCsr(std::move(offsets), std::move(edges));
 }
 
 namespace {

@@ -58,17 +58,32 @@ void Roadmap::setEdges(std::vector<std::pair<std::uint32_t, RoadmapEdge>> direct
   rebuildModeAdjacency();
 }
 
+void Roadmap::setCsr(std::vector<std::uint32_t> csr_offsets, std::vector<RoadmapEdge> csr_edges) {
+  if (csr_offsets.size() != nodes.size() + 1 || csr_offsets.back() != csr_edges.size()) {
+    throw std::invalid_argument("Roadmap::setCsr: offsets do not match the nodes and edges");
+  }
+  offsets = std::move(csr_offsets);
+  edges = std::move(csr_edges);
+  rebuildModeAdjacency();
+}
+
 void Roadmap::rebuildModeAdjacency() {
+  // Two passes (count, then fill) so that each array is allocated once at its final size.
   for (bool air : {false, true}) {
     ModeAdjacency& m = air ? air_ : ground_;
+    auto costOf = [air](const RoadmapEdge& e) { return air ? e.air_cost : e.ground_cost; };
     m.offsets.assign(nodes.size() + 1, 0);
-    m.edges.clear();
     for (std::size_t i = 0; i < nodes.size(); ++i) {
-      for (const RoadmapEdge* e = begin(i); e != end(i); ++e) {
-        const float c = air ? e->air_cost : e->ground_cost;
-        if (std::isfinite(c)) m.edges.push_back({e->to, c});
-      }
-      m.offsets[i + 1] = static_cast<std::uint32_t>(m.edges.size());
+      std::uint32_t count = 0;
+      for (const RoadmapEdge* e = begin(i); e != end(i); ++e)
+        count += std::isfinite(costOf(*e)) ? 1u : 0u;
+      m.offsets[i + 1] = m.offsets[i] + count;
+    }
+    m.edges.resize(m.offsets.back());
+    ModeEdge* out = m.edges.data();
+    for (const RoadmapEdge& e : edges) {
+      const float c = costOf(e);
+      if (std::isfinite(c)) *out++ = {e.to, c};
     }
   }
 }

@@ -54,6 +54,8 @@ class Roadmap {
 
   /// Builds the CSR arrays from directed (from, edge) pairs; sorts for determinism.
   void setEdges(std::vector<std::pair<std::uint32_t, RoadmapEdge>> directed);
+  /// Takes ready CSR arrays (offsets.size() == size() + 1, offsets.back() == edges.size()).
+  void setCsr(std::vector<std::uint32_t> csr_offsets, std::vector<RoadmapEdge> csr_edges);
 
   /// Per-mode adjacency derived from `edges` (only the valid edges of that mode), so a search
   /// in one mode never walks the other mode's edges. Rebuilt by setEdges() and load().

@@ -60,6 +60,45 @@ TEST(DistanceField, SweptSphereSegments) {
   EXPECT_TRUE(f.segmentClear({1, 1, 1.5}, {1, 1, 1.5}, 0.3));    // a point
 }
 
+// blocksClear() may only say "clear" when distance() >= radius at every point of the segment:
+// checked against dense sampling (1 mm) on random segments among random boxes, in all
+// directions and lengths, including segments that graze the boxes and the ground layer.
+TEST(DistanceField, BlockCertificateImpliesClearance) {
+  const core::Aabb area{{0, 0, 0}, {6, 5, 3}};
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> ux(0.0, 6.0), uy(0.0, 5.0), uz(0.0, 3.0), us(0.1, 0.8);
+  std::vector<world::Solid> solids;
+  for (int i = 0; i < 12; ++i)
+    solids.push_back(world::Solid::box({ux(rng), uy(rng), uz(rng)}, {us(rng), us(rng), us(rng)}));
+  const world::World w(area, 0.0, solids);
+  OccupancyMap map(0.05);
+  map.fillFromWorld(w, true);
+  const DistanceField f = DistanceField::fromMap(map, area);
+  std::uniform_real_distribution<double> u01(0.0, 1.0), ulen(0.0, 2.0);
+  int certified = 0, refused_but_clear = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const Vec3 a(0.1 + 5.8 * u01(rng), 0.1 + 4.8 * u01(rng), 0.1 + 2.8 * u01(rng));
+    const Vec3 dir = Vec3(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5).normalized();
+    const Vec3 b = (a + ulen(rng) * dir).cwiseMax(area.min).cwiseMin(area.max);
+    const double radius = 0.1 + 0.5 * u01(rng);
+    const double len = (b - a).norm();
+    bool dense_clear = true;
+    for (double t = 0.0; t <= len && dense_clear; t += 0.001)
+      dense_clear = f.distance(a + (len > 0 ? t / len : 0.0) * (b - a)) >= radius;
+    dense_clear = dense_clear && f.distance(b) >= radius;
+    if (f.blocksClear(a, b, radius)) {
+      ++certified;
+      EXPECT_TRUE(dense_clear) << a.transpose() << " -> " << b.transpose() << " r " << radius;
+      EXPECT_TRUE(f.segmentClear(a, b, radius));
+    } else if (dense_clear) {
+      ++refused_but_clear;
+    }
+  }
+  // The certificate is useful (decides many clear segments) but only sufficient.
+  EXPECT_GT(certified, 400);
+  EXPECT_GT(refused_but_clear, 0);
+}
+
 TEST(DistanceField, UnknownSpaceCanBlock) {
   OccupancyMap map(0.1);
   PointCloud pts{{1.0f, 0.05f, 0.05f}};
