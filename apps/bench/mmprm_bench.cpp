@@ -191,6 +191,12 @@ BenchResult queryTime(const World& w, int from_goal, int to_goal, int n_total) {
   params.air_nodes = n_total - params.ground_nodes;
   planning::MultiModalPlanner mm(w.scenario, w.maps, params);
   mm.build();
+  const double landmark_ms = timeMs(
+      [&] {
+        // One thread: the timer counts this thread's CPU time.
+        planning::RoadmapLandmarks::build(mm.roadmap(), mm.context(), params.landmarks, 1);
+      },
+      3);
   planning::MultiModalQuery q;
   q.start = from_goal < 0 ? w.scenario.start.position
                           : w.scenario.goals.at(static_cast<std::size_t>(from_goal)).position;
@@ -199,6 +205,28 @@ BenchResult queryTime(const World& w, int from_goal, int to_goal, int n_total) {
   const double ms = timeMs([&] { plan = mm.plan(q); }, 20);
   planning::MultiModalPlan raw;
   const double search_ms = timeMs([&] { raw = mm.plan(q, false); }, 20);
+  planning::MultiModalPlan plain;
+  const double plain_ms = timeMs(
+      [&] { plain = planning::planMultiModal(mm.roadmap(), mm.context(), q, true, nullptr); }, 20);
+  // Every ordered pair of the scenario's start and goals: the slowest one.
+  std::vector<core::Vec3> points{w.scenario.start.position};
+  for (const auto& g : w.scenario.goals)
+    points.push_back(g.position);
+  double worst_ms = 0.0;
+  std::string worst_pair;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    for (std::size_t j = 0; j < points.size(); ++j) {
+      if (i == j) continue;
+      planning::MultiModalQuery pq;
+      pq.start = points[i];
+      pq.goal = points[j];
+      const double t = timeMs([&] { (void)mm.plan(pq); }, 5);
+      if (t > worst_ms) {
+        worst_ms = t;
+        worst_pair = std::to_string(i) + "->" + std::to_string(j);
+      }
+    }
+  }
   BenchResult b;
   b.name = "query_" + w.scenario.name + "_N" + std::to_string(n_total);
   b.ours_ms = ms;
@@ -206,6 +234,13 @@ BenchResult queryTime(const World& w, int from_goal, int to_goal, int n_total) {
              {"energy_j", plan.energyTotal()},
              {"expansions", plan.expansions},
              {"without_smoothing_ms", search_ms},
+             {"landmarks", params.landmarks},
+             {"landmark_build_ms", landmark_ms},
+             {"without_landmarks_ms", plain_ms},
+             {"without_landmarks_expansions", plain.expansions},
+             {"without_landmarks_energy_j", plain.energyTotal()},
+             {"worst_pair_ms", worst_ms},
+             {"worst_pair", worst_pair + " (0 = start, k = goal k)"},
              {"target_ms", 1.0}};
   return b;
 }

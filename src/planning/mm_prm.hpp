@@ -24,6 +24,9 @@ struct MmPrmParams {
   double min_air_height = 0.6;  ///< m above the ground plane for air nodes
   double max_air_height = 3.0;  ///< m above the ground plane (capped by profile and bounds)
   int threads = 2;              ///< edge validation threads (results do not depend on it)
+  /// ALT landmarks for the query heuristic (planning/landmarks.hpp): one Dijkstra each at
+  /// build time; 0 disables them.
+  int landmarks = 8;
 };
 
 /// What the roadmap needs to know about the world and the robot.

@@ -20,7 +20,7 @@ bool acceptsGoal(GoalMode m, bool air) {
 }  // namespace
 
 QueryGraph::QueryGraph(const Roadmap& roadmap, const MmPrmContext& ctx,
-                       const MultiModalQuery& query)
+                       const MultiModalQuery& query, const RoadmapLandmarks* landmarks)
     : roadmap_(&roadmap),
       ctx_(&ctx),
       morph_to_uas_(ctx.energy->transitionCost(LocomotionMode::kGround, LocomotionMode::kAir)),
@@ -69,6 +69,36 @@ QueryGraph::QueryGraph(const Roadmap& roadmap, const MmPrmContext& ctx,
   for (std::size_t i = 0; i < roadmap.size(); ++i)
     into_offsets_[i + 1] += into_offsets_[i];
   into_extra_ = std::move(into);  // already sorted by `from` (scan order)
+  if (landmarks != nullptr && !landmarks->empty()) {
+    if (landmarks->stateCount() != roadmap.size() * 2) {
+      throw std::invalid_argument("QueryGraph: landmarks were built for another roadmap");
+    }
+    landmarks_ = landmarks;
+    // Exact cost from each landmark to the goal: through the goal's in-edges (paths from a
+    // landmark never pass the start, which has no in-edges), then a morph at the goal.
+    goal_cost_.assign(static_cast<std::size_t>(landmarks->count()), kInf);
+    for (int k = 0; k < landmarks->count(); ++k) {
+      double d[2] = {kInf, kInf};
+      for (const auto& [from, e] : into_extra_) {
+        if (std::isfinite(e.ground_cost)) {
+          d[0] = std::min(d[0], landmarks->cost(k, from * 2) + e.ground_cost);
+        }
+        if (std::isfinite(e.air_cost)) {
+          d[1] = std::min(d[1], landmarks->cost(k, from * 2 + 1) + e.air_cost);
+        }
+      }
+      if (extra_[1].kind == NodeKind::kGround && extra_[1].landing) {
+        const double ground = std::min(d[0], d[1] + morph_to_ugv_);
+        d[1] = std::min(d[1], d[0] + morph_to_uas_);
+        d[0] = ground;
+      }
+      double best = kInf;
+      for (bool air : {false, true}) {
+        if (acceptsGoal(query.goal_mode, air)) best = std::min(best, d[air ? 1 : 0]);
+      }
+      goal_cost_[static_cast<std::size_t>(k)] = best;
+    }
+  }
 }
 
 double multiModalHeuristic(const QueryGraph& graph, const MultiModalQuery& query,
@@ -81,7 +111,7 @@ double multiModalHeuristic(const QueryGraph& graph, const MultiModalQuery& query
   } else if (query.goal_mode == GoalMode::kAir && !air) {
     h += energy.transitionCost(LocomotionMode::kGround, LocomotionMode::kAir);
   }
-  return h;
+  return std::max(h, graph.landmarkBound(node, air));
 }
 
 MultiModalSearch searchMultiModal(const QueryGraph& graph, const MultiModalQuery& query,
@@ -92,8 +122,13 @@ MultiModalSearch searchMultiModal(const QueryGraph& graph, const MultiModalQuery
   std::vector<char> closed(n_states, 0);
   using Item = std::pair<double, std::uint32_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  // Each state's heuristic once (with landmarks it reads a table row).
+  std::vector<double> h_memo(use_heuristic ? n_states : 0, -1.0);
   auto h = [&](std::uint32_t state) {
-    return use_heuristic ? multiModalHeuristic(graph, query, state / 2, state % 2) : 0.0;
+    if (!use_heuristic) return 0.0;
+    double& m = h_memo[state];
+    if (m < 0.0) m = multiModalHeuristic(graph, query, state / 2, state % 2);
+    return m;
   };
   const std::uint32_t start =
       graph.startNode() * 2 + (query.start_mode == LocomotionMode::kAir ? 1 : 0);

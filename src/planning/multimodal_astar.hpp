@@ -4,12 +4,14 @@
 // in N_t); ground edges cost C_g, flying edges C_f. f = g + h with the energy model's
 // admissible and consistent heuristic (robot::EnergyModel::heuristic, the corrected form of
 // the paper's drive-straight + fly-vertically bound), plus one morph when the goal's required
-// mode differs from the state's.
+// mode differs from the state's, and, when the roadmap has landmarks, the larger ALT bound
+// (planning/landmarks.hpp).
 
 #include <functional>
 #include <memory>
 #include <optional>
 
+#include "planning/landmarks.hpp"
 #include "planning/mm_prm.hpp"
 #include "planning/multimodal_plan.hpp"
 
@@ -28,7 +30,9 @@ struct MultiModalQuery {
 class QueryGraph {
  public:
   /// Throws std::invalid_argument naming the problem when start or goal is not a valid state.
-  QueryGraph(const Roadmap& roadmap, const MmPrmContext& ctx, const MultiModalQuery& query);
+  /// `landmarks` (optional, built for this roadmap) tightens the heuristic.
+  QueryGraph(const Roadmap& roadmap, const MmPrmContext& ctx, const MultiModalQuery& query,
+             const RoadmapLandmarks* landmarks = nullptr);
 
   std::size_t nodeCount() const { return roadmap_->size() + 2; }
   std::uint32_t startNode() const { return static_cast<std::uint32_t>(roadmap_->size()); }
@@ -40,27 +44,31 @@ class QueryGraph {
   /// A template so the search's relaxation inlines (it runs ~200 times per expansion).
   template <typename Fn>
   void forEachEdge(std::uint32_t node, bool air, Fn&& fn) const {
-    const RoadmapNode& n = this->node(node);
-    if (n.kind == NodeKind::kGround && n.landing)
-      fn(node, !air, air ? morph_to_ugv_ : morph_to_uas_);
     auto visit = [&](const RoadmapEdge& e) {
       const float c = air ? e.air_cost : e.ground_cost;
       if (c != kNoEdge) fn(e.to, air, static_cast<double>(c));
     };
     if (node < roadmap_->size()) {
-      const auto& adj = roadmap_->adjacency(air);
-      for (std::uint32_t k = adj.offsets[node]; k < adj.offsets[node + 1]; ++k) {
-        fn(adj.edges[k].to, air, static_cast<double>(adj.edges[k].cost));
-      }
+      forEachRoadmapTransition(*roadmap_, morph_to_uas_, morph_to_ugv_, node, air, fn);
       for (std::uint32_t k = into_offsets_[node]; k < into_offsets_[node + 1]; ++k) {
         visit(into_extra_[k].second);
       }
-    } else if (node == startNode()) {
+      return;
+    }
+    const RoadmapNode& n = this->node(node);
+    if (n.kind == NodeKind::kGround && n.landing)
+      fn(node, !air, air ? morph_to_ugv_ : morph_to_uas_);
+    if (node == startNode()) {
       for (const auto& e : extra_edges_[0])
         visit(e);
     }
   }
   const MmPrmContext& context() const { return *ctx_; }
+  /// The ALT bound of a state (0 without landmarks, for the start and for the goal).
+  double landmarkBound(std::uint32_t node, bool air) const {
+    if (landmarks_ == nullptr || node >= roadmap_->size()) return 0.0;
+    return landmarks_->bound(goal_cost_, node * 2 + (air ? 1u : 0u));
+  }
 
  private:
   const Roadmap* roadmap_;
@@ -70,6 +78,8 @@ class QueryGraph {
   std::vector<std::pair<std::uint32_t, RoadmapEdge>> into_extra_;  // roadmap node -> start/goal
   std::vector<std::uint32_t> into_offsets_;  // CSR over into_extra_ by roadmap node
   double morph_to_uas_ = 0.0, morph_to_ugv_ = 0.0;
+  const RoadmapLandmarks* landmarks_ = nullptr;
+  std::vector<double> goal_cost_;  // per landmark: exact cost to the goal in an accepted mode
 };
 
 struct MultiModalSearch {
@@ -94,6 +104,7 @@ MultiModalPlan extractPlan(const QueryGraph& graph, const MultiModalSearch& sear
 
 /// Plans one query end to end (graph, search, extraction); infeasible plans carry the reason.
 MultiModalPlan planMultiModal(const Roadmap& roadmap, const MmPrmContext& ctx,
-                              const MultiModalQuery& query, bool smooth = true);
+                              const MultiModalQuery& query, bool smooth = true,
+                              const RoadmapLandmarks* landmarks = nullptr);
 
 }  // namespace morphnav::planning

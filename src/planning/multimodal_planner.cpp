@@ -31,19 +31,23 @@ MultiModalPlanner::MultiModalPlanner(const world::Scenario& scenario,
 double MultiModalPlanner::build() {
   const core::RealClock stopwatch;  // measures computation time only
   roadmap_ = buildMmPrm(ctx_, params_);
+  landmarks_ = RoadmapLandmarks::build(roadmap_, ctx_, params_.landmarks, params_.threads);
   return stopwatch.now() * 1e3;
 }
 
 MultiModalPlan MultiModalPlanner::plan(const MultiModalQuery& query, bool smooth) const {
-  return planMultiModal(roadmap_, ctx_, query, smooth);
+  return planMultiModal(roadmap_, ctx_, query, smooth, &landmarks_);
 }
 
 std::size_t MultiModalPlanner::repair(const core::Aabb& region) {
-  return repairRoadmap(ctx_, roadmap_, region, params_);
+  const std::size_t resampled = repairRoadmap(ctx_, roadmap_, region, params_);
+  landmarks_ = RoadmapLandmarks::build(roadmap_, ctx_, params_.landmarks, params_.threads);
+  return resampled;
 }
 
 void MultiModalPlanner::load(const std::filesystem::path& path) {
   roadmap_ = Roadmap::load(path);
+  landmarks_ = RoadmapLandmarks::build(roadmap_, ctx_, params_.landmarks, params_.threads);
 }
 
 }  // namespace morphnav::planning

@@ -17,7 +17,7 @@ class MultiModalPlanner {
   MultiModalPlanner(const world::Scenario& scenario, const mapping::ScenarioMaps& maps,
                     const MmPrmParams& params = {});
 
-  /// Builds the roadmap (replacing any). Returns the build time in ms.
+  /// Builds the roadmap (replacing any) and its landmarks. Returns the build time in ms.
   double build();
   MultiModalPlan plan(const MultiModalQuery& query, bool smooth = true) const;
   /// After the maps changed inside `region` (maps rebuilt/updated in place by the caller).
@@ -27,6 +27,7 @@ class MultiModalPlanner {
   void load(const std::filesystem::path& path);
 
   const Roadmap& roadmap() const { return roadmap_; }
+  const RoadmapLandmarks& landmarks() const { return landmarks_; }
   const MmPrmContext& context() const { return ctx_; }
   const robot::EnergyModel& energy() const { return energy_; }
   const MmPrmParams& params() const { return params_; }
@@ -38,6 +39,7 @@ class MultiModalPlanner {
   MmPrmContext ctx_;
   MmPrmParams params_;
   Roadmap roadmap_;
+  RoadmapLandmarks landmarks_;  // derived from roadmap_: rebuilt whenever it changes
 };
 
 }  // namespace morphnav::planning

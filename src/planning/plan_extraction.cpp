@@ -196,11 +196,12 @@ MultiModalPlan extractPlan(const QueryGraph& graph, const MultiModalSearch& sear
 }
 
 MultiModalPlan planMultiModal(const Roadmap& roadmap, const MmPrmContext& ctx,
-                              const MultiModalQuery& query, bool smooth) {
+                              const MultiModalQuery& query, bool smooth,
+                              const RoadmapLandmarks* landmarks) {
   const core::RealClock stopwatch;  // measures computation time only
   MultiModalPlan plan;
   try {
-    const QueryGraph graph(roadmap, ctx, query);
+    const QueryGraph graph(roadmap, ctx, query, landmarks);
     plan = extractPlan(graph, searchMultiModal(graph, query), smooth);
   } catch (const std::invalid_argument& e) {
     plan.feasible = false;

@@ -43,8 +43,9 @@ std::vector<double> dijkstraFrom(const planning::QueryGraph& g, std::uint32_t st
   return d;
 }
 
-// Exact cost-to-go to the goal node (either mode) for every state: Dijkstra on reversed edges.
-std::vector<double> costToGo(const planning::QueryGraph& g) {
+// Exact cost-to-go to the goal node (either mode, or ground mode only) for every state:
+// Dijkstra on reversed edges.
+std::vector<double> costToGo(const planning::QueryGraph& g, bool ground_only = false) {
   const std::size_t n = g.nodeCount() * 2;
   std::vector<std::vector<std::pair<std::uint32_t, double>>> rev(n);
   for (std::uint32_t s = 0; s < n; ++s) {
@@ -56,6 +57,7 @@ std::vector<double> costToGo(const planning::QueryGraph& g) {
   using Item = std::pair<double, std::uint32_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> pq;
   for (std::uint32_t s : {g.goalNode() * 2, g.goalNode() * 2 + 1}) {
+    if (ground_only && s % 2 == 1) continue;
     d[s] = 0;
     pq.push({0, s});
   }
@@ -99,8 +101,10 @@ std::string randomWorldYaml(std::uint32_t seed) {
 
 }  // namespace
 
+// With and without ALT landmarks: A* = Dijkstra, h <= exact cost-to-go on every state, and h
+// consistent on every edge (h(u) <= c(u, v) + h(v)), on 100 random worlds.
 TEST(MultiModalAStar, EqualsDijkstraAndHeuristicBoundsCostToGo) {
-  int solved = 0, checked_states = 0;
+  int solved = 0, checked_states = 0, checked_edges = 0, landmark_tighter = 0;
   for (std::uint32_t seed = 1; seed <= 100; ++seed) {
     const auto w = testutil::MmPrmWorld::fromYaml(randomWorldYaml(seed));
     planning::MmPrmParams p;
@@ -109,29 +113,49 @@ TEST(MultiModalAStar, EqualsDijkstraAndHeuristicBoundsCostToGo) {
     p.radius = 1.4;
     p.seed = seed;
     const auto roadmap = planning::buildMmPrm(w->ctx, p);
+    const auto landmarks = planning::RoadmapLandmarks::build(roadmap, w->ctx, 4);
+    ASSERT_EQ(landmarks.count(), 4) << "seed " << seed;
     MultiModalQuery q;
     q.start = w->sc.start.position;
     q.goal = w->sc.goals.front().position;
-    const planning::QueryGraph graph(roadmap, w->ctx, q);
-    const auto astar = planning::searchMultiModal(graph, q, true);
-    const auto dist = dijkstraFrom(graph, graph.startNode() * 2);
-    const double ref = std::min(dist[graph.goalNode() * 2], dist[graph.goalNode() * 2 + 1]);
-    ASSERT_EQ(astar.found, std::isfinite(ref)) << "seed " << seed;
-    if (astar.found) {
-      ++solved;
-      EXPECT_NEAR(astar.cost, ref, 1e-6 * ref) << "seed " << seed;
-    }
-    const auto h_star = costToGo(graph);
-    for (std::uint32_t s = 0; s < h_star.size(); ++s) {
-      if (!std::isfinite(h_star[s])) continue;
-      ++checked_states;
-      EXPECT_LE(planning::multiModalHeuristic(graph, q, s / 2, s % 2),
-                h_star[s] * (1 + 1e-6) + 1e-6)
-          << "seed " << seed << " state " << s;
+    // Alternate the goal-mode rule so each landmark goal cost form is exercised.
+    q.goal_mode = seed % 4 == 0 ? planning::GoalMode::kGround : planning::GoalMode::kAny;
+    const planning::QueryGraph plain(roadmap, w->ctx, q);
+    const planning::QueryGraph alt(roadmap, w->ctx, q, &landmarks);
+    const auto dist = dijkstraFrom(plain, plain.startNode() * 2);
+    const bool ground_only = q.goal_mode == planning::GoalMode::kGround;
+    const double ref = ground_only
+                           ? dist[plain.goalNode() * 2]
+                           : std::min(dist[plain.goalNode() * 2], dist[plain.goalNode() * 2 + 1]);
+    const auto h_star = costToGo(plain, ground_only);
+    for (const planning::QueryGraph* graph : {&plain, &alt}) {
+      const auto astar = planning::searchMultiModal(*graph, q, true);
+      ASSERT_EQ(astar.found, std::isfinite(ref)) << "seed " << seed;
+      if (astar.found) {
+        ++solved;
+        EXPECT_NEAR(astar.cost, ref, 1e-6 * ref) << "seed " << seed;
+      }
+      for (std::uint32_t s = 0; s < h_star.size(); ++s) {
+        const double hs = planning::multiModalHeuristic(*graph, q, s / 2, s % 2);
+        if (graph == &alt && hs > planning::multiModalHeuristic(plain, q, s / 2, s % 2) + 1e-9) {
+          ++landmark_tighter;
+        }
+        graph->forEachEdge(s / 2, s % 2, [&](std::uint32_t to, bool air, double c) {
+          ++checked_edges;
+          // Edge costs are stored as float: allow their rounding (~6e-8 relative).
+          EXPECT_LE(hs, c + planning::multiModalHeuristic(*graph, q, to, air) + 1e-6 * (1 + hs))
+              << "seed " << seed << " inconsistent at state " << s;
+        });
+        if (!std::isfinite(h_star[s])) continue;
+        ++checked_states;
+        EXPECT_LE(hs, h_star[s] * (1 + 1e-6) + 1e-6) << "seed " << seed << " state " << s;
+      }
     }
   }
-  EXPECT_GT(solved, 60);
-  EXPECT_GT(checked_states, 10000);
+  EXPECT_GT(solved, 120);
+  EXPECT_GT(checked_states, 20000);
+  EXPECT_GT(checked_edges, 100000);
+  EXPECT_GT(landmark_tighter, 1000);  // the landmarks do add information
 }
 
 TEST(MmPrmBehaviour, OpenFieldNeverFlies) {
@@ -148,6 +172,25 @@ TEST(MmPrmBehaviour, OpenFieldNeverFlies) {
     EXPECT_EQ(plan.energy_air_j, 0.0) << goal.name;
     from = goal.position;
   }
+}
+
+// The goal inside the closed enclosure is reachable only by air: the energy bound alone sees a
+// cheap straight drive, so A* settles most of the outside ground layer; the landmark bound
+// contains the flight. Same optimum, a fraction of the expansions (deterministic for a seed).
+TEST(MultiModalAStar, LandmarksCutExpansionsWhenTheGoalNeedsAFlight) {
+  const auto w = testutil::MmPrmWorld::builtin("cast_arena");
+  const auto roadmap = planning::buildMmPrm(w->ctx, {});
+  const auto landmarks = planning::RoadmapLandmarks::build(roadmap, w->ctx, 8);
+  MultiModalQuery q;
+  q.start = w->sc.goals[0].position;
+  q.goal = w->sc.goals[1].position;
+  const planning::QueryGraph plain(roadmap, w->ctx, q), alt(roadmap, w->ctx, q, &landmarks);
+  const auto a = planning::searchMultiModal(plain, q), b = planning::searchMultiModal(alt, q);
+  const auto d = planning::searchMultiModal(plain, q, false);
+  ASSERT_TRUE(a.found && b.found && d.found);
+  EXPECT_NEAR(b.cost, d.cost, 1e-6 * d.cost);
+  EXPECT_NEAR(a.cost, d.cost, 1e-6 * d.cost);
+  EXPECT_LT(b.expansions * 4, a.expansions) << b.expansions << " vs " << a.expansions;
 }
 
 TEST(MmPrmBehaviour, CastArenaTakesOffNearTheWallAndLandsInside) {
