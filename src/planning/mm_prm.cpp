@@ -79,9 +79,25 @@ struct PairCosts {
   float ground_ij = kNoEdge, ground_ji = kNoEdge, air_ij = kNoEdge, air_ji = kNoEdge;
 };
 
-// Both directions' costs of the pair; false when neither mode is valid.
-// `clearance`: DistanceField::distance at each node's air point.
-bool pairCosts(const MmPrmContext& ctx, const Roadmap& r, const std::vector<float>& clearance,
+// What every pair of a node needs about its flight end, computed once per node.
+struct FlightEnd {
+  core::Vec3 point;         // airPoint(): the node, or the take-off point above it
+  float clearance = 0;      // DistanceField::distance at `point`
+  double up = 0, down = 0;  // C_f of the vertical leg node -> point and point -> node
+};
+
+FlightEnd flightEnd(const MmPrmContext& ctx, const RoadmapNode& n) {
+  FlightEnd f;
+  f.point = airPoint(ctx, n);
+  f.clearance = static_cast<float>(ctx.air->field().distance(f.point));
+  f.up = ctx.energy->flyingEdgeCost(n.position, f.point);
+  f.down = ctx.energy->flyingEdgeCost(f.point, n.position);
+  return f;
+}
+
+// Both directions' costs of the pair; false when neither mode is valid. The flight costs are
+// flightEnergy()'s sums in the same order, so they equal flightCost() bit for bit.
+bool pairCosts(const MmPrmContext& ctx, const Roadmap& r, const std::vector<FlightEnd>& ends,
                std::uint32_t i, std::uint32_t j, PairCosts& out) {
   const RoadmapNode& a = r.nodes[i];
   const RoadmapNode& b = r.nodes[j];
@@ -93,10 +109,11 @@ bool pairCosts(const MmPrmContext& ctx, const Roadmap& r, const std::vector<floa
   const bool can_fly =
       (a.kind == NodeKind::kAir || a.landing) && (b.kind == NodeKind::kAir || b.landing);
   if (can_fly) {
-    const core::Vec3 pa = airPoint(ctx, a), pb = airPoint(ctx, b);
-    if (flightClear(ctx, pa, clearance[i], pb, clearance[j])) {
-      out.air_ij = flightEnergy(ctx, a, pa, b, pb);
-      out.air_ji = flightEnergy(ctx, b, pb, a, pa);
+    const FlightEnd &ea = ends[i], &eb = ends[j];
+    if (flightClear(ctx, ea.point, ea.clearance, eb.point, eb.clearance)) {
+      const auto& e = *ctx.energy;
+      out.air_ij = static_cast<float>(ea.up + e.flyingEdgeCost(ea.point, eb.point) + eb.down);
+      out.air_ji = static_cast<float>(eb.up + e.flyingEdgeCost(eb.point, ea.point) + ea.down);
     }
   }
   return std::isfinite(out.ground_ij) || std::isfinite(out.air_ij);
@@ -144,10 +161,9 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
   KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree.buildIndex();
   const double r2 = roadmap.radius * roadmap.radius;
-  std::vector<float> clearance(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    clearance[i] = static_cast<float>(ctx.air->field().distance(airPoint(ctx, roadmap.nodes[i])));
-  }
+  std::vector<FlightEnd> ends(n);
+  for (std::size_t i = 0; i < n; ++i)
+    ends[i] = flightEnd(ctx, roadmap.nodes[i]);
   // 1. Every new pair once, owned by its new node i: with an old node, or with a later new node.
   //    The pairs of node i are contiguous in its thread's list: [span[i].first, span[i].second).
   threads = std::max(1, threads);
@@ -171,7 +187,7 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
       PairCosts c;
       for (const auto& [j, d2] : hits) {
         if (j == i || (j >= first_new && j < i)) continue;
-        if (pairCosts(ctx, roadmap, clearance, static_cast<std::uint32_t>(i), j, c)) {
+        if (pairCosts(ctx, roadmap, ends, static_cast<std::uint32_t>(i), j, c)) {
           out.push_back(c);
         }
       }
