@@ -36,4 +36,16 @@ double timeMs(const std::function<void()>& fn, int repeats) {
   return best;
 }
 
+double wallMs(const std::function<void()>& fn, int repeats) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < repeats; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    fn();
+    best = std::min(
+        best,
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return best;
+}
+
 }  // namespace morphnav::bench

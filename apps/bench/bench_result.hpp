@@ -26,6 +26,9 @@ struct BenchResult {
 /// Thread CPU time, not wall time, so that other load on a shared machine does not distort the
 /// ratio (cache contention still can). Benchmarks only; never in tests.
 double timeMs(const std::function<void()>& fn, int repeats = 3);
+/// Wall-clock time of `fn` in ms, the minimum over `repeats` runs: for work spread over threads,
+/// where the calling thread's CPU time would undercount. Sensitive to other load.
+double wallMs(const std::function<void()>& fn, int repeats = 3);
 
 std::vector<BenchResult> runGroundBench();
 std::vector<BenchResult> runMmprmBench();

@@ -6,8 +6,10 @@
 // to OMPL in order through PRM::addMilestone), ask the same functions (AirMotionValidator's
 // stateValid / motionValid behind OMPL's StateValidityChecker / MotionValidator), and use the
 // same rule (every earlier node within R; OMPL through nn->nearestR on its own GNAT index).
-// Both run on one thread and are timed in thread CPU time; sampling is excluded from both
-// (reported separately for ours). Edge counts are reported for both.
+// Both run on one thread and are timed in thread CPU time (`ratio`); sampling is excluded from
+// both (reported separately for ours). Edge counts are reported for both. A second figure,
+// `wall_ratio_2_threads`, is what a user gets by default: our builder on its two threads
+// against OMPL's (single-threaded) milestone loop, in wall-clock time.
 
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/ProblemDefinition.h>
@@ -76,6 +78,7 @@ class ReplayPrm : public og::PRM {
 
 struct OmplBuild {
   double ms = 0.0;
+  double wall_ms = 0.0;
   std::size_t edges = 0;
 };
 
@@ -117,13 +120,19 @@ OmplBuild omplBuild(const planning::MmPrmContext& ctx, const planning::Roadmap& 
         v->values[d] = n.position[d];
       states.push_back(s);
     }
-    const double ms = timeMs(
+    double ms = 0.0;
+    const double wall = wallMs(
         [&] {
-          for (ob::State* s : states)
-            prm->addMilestone(s);
+          ms = timeMs(
+              [&] {
+                for (ob::State* s : states)
+                  prm->addMilestone(s);
+              },
+              1);
         },
         1);
     out.ms = std::min(out.ms, ms);
+    out.wall_ms = rep == 0 ? wall : std::min(out.wall_ms, wall);
     out.edges = prm->edgeCount();
   }
   return out;
@@ -168,6 +177,17 @@ BenchResult buildVsOmpl(const World& w, int n) {
         planning::connectNodes(ctx, ours, 0, 1);
       },
       repeats);
+  // What a user gets by default: our two validation threads against OMPL's single-threaded
+  // PRM::addMilestone loop, both in wall-clock time.
+  const double ours_wall_2t = wallMs(
+      [&] {
+        planning::Roadmap r2;
+        r2.radius = full.radius;
+        r2.nodes = full.nodes;
+        r2.offsets.assign(r2.nodes.size() + 1, 0);
+        planning::connectNodes(ctx, r2, 0, 2);
+      },
+      repeats);
   const OmplBuild peer = omplBuild(ctx, full, airBox(ctx, params), repeats);
   BenchResult b;
   b.name = "prm_build_" + w.scenario.name + "_N" + std::to_string(n);
@@ -180,7 +200,10 @@ BenchResult buildVsOmpl(const World& w, int n) {
              {"ours_edges", ours_edges},
              {"peer_edges", peer.edges},
              {"edge_difference", static_cast<long>(ours_edges) - static_cast<long>(peer.edges)},
-             {"ours_with_sampling_ms", with_sampling}};
+             {"ours_with_sampling_ms", with_sampling},
+             {"ours_2_threads_wall_ms", ours_wall_2t},
+             {"peer_wall_ms", peer.wall_ms},
+             {"wall_ratio_2_threads", peer.wall_ms / ours_wall_2t}};
   return b;
 }
 

@@ -3,6 +3,7 @@
 #include <nanoflann.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 #include <thread>
@@ -12,11 +13,16 @@ namespace {
 
 constexpr double kSurfaceSnap = 0.15;  // m: a point this close above a surface is on it
 
-// nanoflann adaptor over roadmap node positions.
+// nanoflann adaptor over a compact copy of the node positions (the tree reads them in random
+// order; 24-byte records instead of whole nodes keep more of them in cache).
 struct NodeCloud {
-  const std::vector<RoadmapNode>* nodes;
-  std::size_t kdtree_get_point_count() const { return nodes->size(); }
-  double kdtree_get_pt(std::size_t i, std::size_t dim) const { return (*nodes)[i].position[dim]; }
+  std::vector<std::array<double, 3>> pts;
+  explicit NodeCloud(const std::vector<RoadmapNode>& nodes) : pts(nodes.size()) {
+    for (std::size_t i = 0; i < nodes.size(); ++i)
+      pts[i] = {nodes[i].position.x(), nodes[i].position.y(), nodes[i].position.z()};
+  }
+  std::size_t kdtree_get_point_count() const { return pts.size(); }
+  double kdtree_get_pt(std::size_t i, std::size_t dim) const { return pts[i][dim]; }
   template <class B>
   bool kdtree_get_bbox(B&) const {
     return false;
@@ -157,7 +163,7 @@ RoadmapNode classifyPoint(const MmPrmContext& ctx, const core::Vec3& p) {
 void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_new, int threads) {
   const std::size_t n = roadmap.nodes.size();
   if (first_new >= n) return;
-  NodeCloud cloud{&roadmap.nodes};
+  const NodeCloud cloud(roadmap.nodes);
   KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree.buildIndex();
   const double r2 = roadmap.radius * roadmap.radius;
@@ -286,12 +292,51 @@ void sampleGround(const MmPrmContext& ctx, const core::Aabb& box, int count, std
 
 }  // namespace
 
+namespace {
+
+// Spreads the low 10 bits of v to every third bit (Morton interleave).
+std::uint32_t spreadBits(std::uint32_t v) {
+  v &= 0x3FF;
+  v = (v | (v << 16)) & 0x030000FF;
+  v = (v | (v << 8)) & 0x0300F00F;
+  v = (v | (v << 4)) & 0x030C30C3;
+  v = (v | (v << 2)) & 0x09249249;
+  return v;
+}
+
+// Orders the nodes along a Z-order curve over the bounds: neighbours within R then have nearby
+// indices, so the CSR fill, the k-d tree and the distance-field reads stay in cache (at 20k
+// nodes the unordered fill was dominated by cache misses). Deterministic: ties keep the
+// sampling order.
+void sortSpatially(const core::Aabb& bounds, std::vector<RoadmapNode>& nodes) {
+  const core::Vec3 size = bounds.size().cwiseMax(core::Vec3::Constant(1e-9));
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> keys(nodes.size());
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const core::Vec3 u = ((nodes[i].position - bounds.min).cwiseQuotient(size) * 1023.0)
+                             .cwiseMax(core::Vec3::Zero())
+                             .cwiseMin(core::Vec3::Constant(1023.0));
+    const std::uint32_t code = spreadBits(static_cast<std::uint32_t>(u.x())) |
+                               (spreadBits(static_cast<std::uint32_t>(u.y())) << 1) |
+                               (spreadBits(static_cast<std::uint32_t>(u.z())) << 2);
+    keys[i] = {code, static_cast<std::uint32_t>(i)};
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<RoadmapNode> sorted;
+  sorted.reserve(nodes.size());
+  for (const auto& [code, i] : keys)
+    sorted.push_back(nodes[i]);
+  nodes = std::move(sorted);
+}
+
+}  // namespace
+
 Roadmap buildMmPrm(const MmPrmContext& ctx, const MmPrmParams& params) {
   Roadmap r;
   r.radius = params.radius;
   std::mt19937_64 rng(params.seed);
   sampleGround(ctx, ctx.bounds, params.ground_nodes, rng, r.nodes);
   sampleAir(ctx, params, ctx.bounds, params.air_nodes, rng, r.nodes);
+  sortSpatially(ctx.bounds, r.nodes);
   r.offsets.assign(r.nodes.size() + 1, 0);
   connectNodes(ctx, r, 0, params.threads);
   return r;
