@@ -173,7 +173,7 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
   // 1. Every new pair once, owned by its new node i: with an old node, or with a later new node.
   //    The pairs of node i are contiguous in its thread's list: [span[i].first, span[i].second).
   threads = std::max(1, threads);
-  std::vector<std::vector<PairCosts>> pairs(static_cast<std::size_t>(threads));
+  std::vector<core::LargeVector<PairCosts>> pairs(static_cast<std::size_t>(threads));
   std::vector<std::pair<std::uint32_t, std::uint32_t>> span(n, {0, 0});
   auto work = [&](int t) {
     std::vector<std::pair<std::uint32_t, double>> hits;
@@ -226,7 +226,7 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
   }
   for (std::size_t i = 0; i < n; ++i)
     offsets[i + 1] += offsets[i];
-  std::vector<RoadmapEdge> edges(offsets[n]);
+  core::LargeVector<RoadmapEdge> edges(offsets[n]);
   std::vector<std::uint32_t> cursor(offsets.begin(), offsets.end() - 1);
   for (std::size_t i = 0; i + 1 < roadmap.offsets.size() && i < n; ++i) {
     for (const RoadmapEdge* e = roadmap.begin(i); e != roadmap.end(i); ++e)

@@ -58,7 +58,8 @@ void Roadmap::setEdges(std::vector<std::pair<std::uint32_t, RoadmapEdge>> direct
   rebuildModeAdjacency();
 }
 
-void Roadmap::setCsr(std::vector<std::uint32_t> csr_offsets, std::vector<RoadmapEdge> csr_edges) {
+void Roadmap::setCsr(std::vector<std::uint32_t> csr_offsets,
+                     core::LargeVector<RoadmapEdge> csr_edges) {
   if (csr_offsets.size() != nodes.size() + 1 || csr_offsets.back() != csr_edges.size()) {
     throw std::invalid_argument("Roadmap::setCsr: offsets do not match the nodes and edges");
   }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/geometry.hpp"
+#include "core/huge_page_allocator.hpp"
 
 namespace morphnav::planning {
 
@@ -42,7 +43,7 @@ class Roadmap {
   std::vector<RoadmapNode> nodes;
   /// CSR: edges of node i are edges[offsets[i] .. offsets[i+1]).
   std::vector<std::uint32_t> offsets{0};
-  std::vector<RoadmapEdge> edges;
+  core::LargeVector<RoadmapEdge> edges;
   double radius = 0.0;  ///< connection radius R the roadmap was built with
 
   std::size_t size() const { return nodes.size(); }
@@ -55,7 +56,7 @@ class Roadmap {
   /// Builds the CSR arrays from directed (from, edge) pairs; sorts for determinism.
   void setEdges(std::vector<std::pair<std::uint32_t, RoadmapEdge>> directed);
   /// Takes ready CSR arrays (offsets.size() == size() + 1, offsets.back() == edges.size()).
-  void setCsr(std::vector<std::uint32_t> csr_offsets, std::vector<RoadmapEdge> csr_edges);
+  void setCsr(std::vector<std::uint32_t> csr_offsets, core::LargeVector<RoadmapEdge> csr_edges);
 
   /// Per-mode adjacency derived from `edges` (only the valid edges of that mode), so a search
   /// in one mode never walks the other mode's edges. Rebuilt by setEdges() and load().
@@ -65,7 +66,7 @@ class Roadmap {
   };
   struct ModeAdjacency {
     std::vector<std::uint32_t> offsets{0};
-    std::vector<ModeEdge> edges;
+    core::LargeVector<ModeEdge> edges;
   };
   const ModeAdjacency& adjacency(bool air) const { return air ? air_ : ground_; }
   void rebuildModeAdjacency();
