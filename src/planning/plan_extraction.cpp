@@ -1,11 +1,13 @@
-// From a multi-modal search result to plan segments, with per-mode shortcut smoothing.
+// From a multi-modal search result to plan segments; with smoothing, per-segment shortcuts and
+// the rope flight profile, then the continuous refinement of the take-off and landing points
+// (plan_refinement.hpp).
 
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 
 #include "core/clock.hpp"
 #include "planning/multimodal_astar.hpp"
+#include "planning/plan_refinement.hpp"
 
 namespace morphnav::planning {
 namespace {
@@ -48,59 +50,6 @@ std::vector<core::Vec3> shortcut(const std::vector<core::Vec3>& pts, std::size_t
   return out;
 }
 
-// The point a flight leaves a landed end point from: its take-off point (the UAS sphere around
-// a landed robot touches the surface; the landing-spot rule guarantees the column up to there).
-core::Vec3 liftedStart(const MmPrmContext& ctx, const core::Vec3& p) {
-  const RoadmapNode n = classifyPoint(ctx, p);
-  if (n.kind == NodeKind::kGround) return n.position + core::Vec3(0, 0, takeoffHeight(ctx));
-  return p;
-}
-
-// Flight energy is P_f/v_f per metre in any direction plus m g dz, so over a single obstacle the
-// cheapest flight between two take-off points is the shortest "tent": straight to one crest
-// point above the obstacle and straight down again. Searches crest points along the line
-// (bisection on the altitude for each of 24 positions) and returns a -> a_up -> crest -> b_up ->
-// b, or empty when none is clear below the ceiling.
-std::vector<core::Vec3> tentProfile(const MmPrmContext& ctx, const core::Vec3& a,
-                                    const core::Vec3& b) {
-  const core::Vec3 a_up = liftedStart(ctx, a), b_up = liftedStart(ctx, b);
-  const double ceiling = std::min(ctx.bounds.max.z() - ctx.air->radius(),
-                                  ctx.ground_height + ctx.energy->profile().air.max_altitude);
-  auto assemble = [&](const std::vector<core::Vec3>& mid) {
-    std::vector<core::Vec3> out{a};
-    for (const auto& p : mid) {
-      if ((p - out.back()).norm() > 1e-9) out.push_back(p);
-    }
-    if ((b - out.back()).norm() > 1e-9) out.push_back(b);
-    return out;
-  };
-  if (ctx.air->motionValid(a_up, b_up)) return assemble({a_up, b_up});
-  auto clear = [&](const core::Vec3& c) {
-    return ctx.air->motionValid(a_up, c) && ctx.air->motionValid(c, b_up);
-  };
-  std::vector<core::Vec3> best;
-  double best_len = std::numeric_limits<double>::infinity();
-  constexpr int kPositions = 24;
-  for (int k = 1; k < kPositions; ++k) {
-    const double t = static_cast<double>(k) / kPositions;
-    core::Vec3 c = a_up + t * (b_up - a_up);
-    c.z() = ceiling;
-    if (!clear(c)) continue;
-    double lo = std::min(a_up.z(), b_up.z()), hi = ceiling;
-    for (int it = 0; it < 8; ++it) {
-      c.z() = 0.5 * (lo + hi);
-      (clear(c) ? hi : lo) = c.z();
-    }
-    c.z() = hi;
-    const double len = (c - a_up).norm() + (b_up - c).norm();
-    if (len < best_len) {
-      best_len = len;
-      best = {a_up, c, b_up};
-    }
-  }
-  return best.empty() ? best : assemble(best);
-}
-
 void smoothSegment(const MmPrmContext& ctx, PlanSegment& seg) {
   const auto& e = *ctx.energy;
   if (seg.waypoints.size() < 3) return;
@@ -120,8 +69,8 @@ void smoothSegment(const MmPrmContext& ctx, PlanSegment& seg) {
   const bool air = seg.mode == SegmentMode::kAir;
   double energy = polylineEnergy(e, candidate, air);
   if (air) {
-    // Try the shortest single-crest flight between the segment's end points.
-    auto profile = tentProfile(ctx, seg.waypoints.front(), seg.waypoints.back());
+    // Try the shortest flight in the vertical plane between the segment's end points.
+    auto profile = ropeFlight(ctx, seg.waypoints.front(), seg.waypoints.back());
     if (!profile.empty()) {
       const double pe = polylineEnergy(e, profile, true);
       if (pe < energy) {
@@ -186,9 +135,18 @@ MultiModalPlan extractPlan(const QueryGraph& graph, const MultiModalSearch& sear
       s.energy_j += flightCost(ctx, a, b);
     }
   }
-  for (auto& s : plan.segments) {
+  for (auto& s : plan.segments)
     s.length_m = polylineLength(s.waypoints);
-    if (smooth && s.mode != SegmentMode::kTransition) smoothSegment(ctx, s);
+  if (smooth) {
+    for (auto& s : plan.segments) {
+      if (s.mode == SegmentMode::kAir) smoothSegment(ctx, s);
+    }
+    // Mode-switch points move on the drives of the graph path (more room to re-route than on
+    // their shortcuts); the drives are shortcut after.
+    refineModeSwitches(ctx, plan);
+    for (auto& s : plan.segments) {
+      if (s.mode == SegmentMode::kGround) smoothSegment(ctx, s);
+    }
   }
   plan.feasible = true;
   plan.computeTotals();
