@@ -59,6 +59,7 @@ class OracleCaseRunner {
     return oracle_;
   }
   const OracleCase& oracleCase() const { return case_; }
+  const world::Scenario& scenario() const { return scenario_; }
 
   /// MM-PRM with the default parameters, node counts scaled by `scale`.
   OracleGapRow run(double scale, std::uint64_t seed = 1) {

@@ -1,6 +1,7 @@
 // MM-PRM versus the dense lattice oracle (issue #5, "convergence to the true optimum") on
-// cast_arena, platform and gap_detour: the gap of the MM-PRM plan to the oracle's optimal energy
-// at the default N stays bounded, and it shrinks as N grows. Prints the table.
+// cast_arena, platform and gap_detour: the MM-PRM plan is within 5 % of the oracle's optimal
+// energy at the default N, not implausibly below it, and the roadmap's own optimum approaches
+// it as N grows. Prints the table.
 
 #include <gtest/gtest.h>
 
@@ -8,6 +9,7 @@
 #include <memory>
 
 #include "mmprm_oracle_cases.hpp"
+#include "robot/energy_model.hpp"
 
 namespace morphnav {
 namespace {
@@ -16,7 +18,20 @@ using testutil::OracleCaseRunner;
 
 // Node-count scales of the default MmPrmParams (1 = the default N).
 constexpr double kScales[] = {0.25, 0.5, 1.0, 2.0};
-constexpr double kDefaultGapBoundPct = 10.0;
+constexpr double kDefaultGapBoundPct = 5.0;  // issue #5
+
+// How far below the oracle a valid plan can be, %: the lattice path is longer than the
+// continuous optimum by at most 2.7 % in the air (98-move stencil) and 1.3 % on the ground
+// (32 moves; lattice_oracle.hpp), and it can take off and land only at lattice columns, up to
+// one spacing of flight farther from where the continuous optimum does, per morph. A plan
+// further below than this is flying through something.
+double latticeSlackPct(const planning::LatticeOracleResult& o, const world::Scenario& sc,
+                       double spacing) {
+  const robot::EnergyModel e(sc.robot);
+  const double per_m_air = e.flyingEdgeCost(core::Vec3::Zero(), core::Vec3::UnitX());
+  const double slack_j = 0.027 * o.air_j + 0.013 * o.ground_j + o.transitions * spacing * per_m_air;
+  return 100.0 * slack_j / o.energy_j;
+}
 
 class MmPrmOracle : public ::testing::TestWithParam<int> {};
 
@@ -41,17 +56,20 @@ TEST_P(MmPrmOracle, GapBoundedAtDefaultNAndShrinksWithN) {
     rows.push_back(row);
   }
   const auto& at_default = rows[2];
-  // Issue #5 asks for <= 5 % at the default N. Measured (seed 1): cast_arena 9.2 %, platform
-  // 5.6 %, gap_detour 0.2 %: the optimal flight hugs the wall top at exactly the UAS clearance,
-  // and random air nodes with per-segment shortcutting approach that arc only slowly (cast_arena
-  // is at 5.7 % with twice the nodes). This bound guards against regressions; lower it to 5 %
-  // when the planner gets there.
-  EXPECT_LE(at_default.gap_pct, kDefaultGapBoundPct) << c.scenario;
-  // The lattice path is itself at most a few % above the continuous optimum (see
-  // lattice_oracle.hpp); a plan may beat it by that much but not by more.
-  EXPECT_GE(at_default.gap_pct, -3.0) << c.scenario;
-  // Convergence: the graph optimum at the largest N is no worse than at the smallest.
+  // Issue #5: within 5 % at the default N. Measured (seed 1), after the take-off / landing
+  // refinement and the rope flight profile (plan_refinement.hpp): cast_arena -1.9 %, platform
+  // -2.5 %, gap_detour +0.2 %; before them 9.2 %, 2.5 % and 0.2 %. The negative gaps are the
+  // oracle's own lattice error: at 0.05 m spacing it finds 4912.6 J (cast_arena) and 4397.0 J
+  // (platform), and the plans are within -0.5 % of those.
+  EXPECT_LT(at_default.gap_pct, kDefaultGapBoundPct) << c.scenario;
+  EXPECT_GE(at_default.gap_pct, -latticeSlackPct(oracle, runner->scenario(), 0.1)) << c.scenario;
+  EXPECT_LE(at_default.gap_pct, at_default.graph_gap_pct + 1e-9) << c.scenario;
+  // Convergence: the graph optimum at the largest N is no worse than at the smallest. After
+  // post-processing, every N from the smallest up is already at the continuous optimum of its
+  // mode sequence to within about +-0.15 points (platform: -2.54, -2.51, -2.50, -2.40 %), so
+  // the plan at the largest N only has to be no worse than that, with room for that scatter.
   EXPECT_LE(rows.back().graph_gap_pct, rows.front().graph_gap_pct) << c.scenario;
+  EXPECT_LE(rows.back().gap_pct, rows.front().gap_pct + 0.5) << c.scenario;
 }
 
 INSTANTIATE_TEST_SUITE_P(
