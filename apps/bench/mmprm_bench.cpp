@@ -215,11 +215,7 @@ BenchResult queryTime(const World& w, int from_goal, int to_goal, int n_total) {
   planning::MultiModalPlanner mm(w.scenario, w.maps, params);
   mm.build();
   const double landmark_ms = timeMs(
-      [&] {
-        // One thread: the timer counts this thread's CPU time.
-        planning::RoadmapLandmarks::build(mm.roadmap(), mm.context(), params.landmarks, 1);
-      },
-      3);
+      [&] { planning::RoadmapLandmarks::build(mm.roadmap(), mm.context(), params.landmarks); }, 3);
   planning::MultiModalQuery q;
   q.start = from_goal < 0 ? w.scenario.start.position
                           : w.scenario.goals.at(static_cast<std::size_t>(from_goal)).position;

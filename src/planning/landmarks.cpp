@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <queue>
-#include <thread>
 
 namespace morphnav::planning {
 namespace {
@@ -39,60 +38,63 @@ void dijkstraInto(const Roadmap& r, double to_uas, double to_ugv, std::uint32_t 
 
 }  // namespace
 
-RoadmapLandmarks RoadmapLandmarks::build(const Roadmap& roadmap, const MmPrmContext& ctx, int count,
-                                         int threads) {
+RoadmapLandmarks RoadmapLandmarks::build(const Roadmap& roadmap, const MmPrmContext& ctx,
+                                         int count) {
   RoadmapLandmarks out;
   std::vector<std::uint32_t> spots;
   for (std::uint32_t i = 0; i < roadmap.size(); ++i) {
     if (roadmap.nodes[i].kind == NodeKind::kGround && roadmap.nodes[i].landing) spots.push_back(i);
   }
   if (count <= 0 || spots.empty()) return out;
-  // Farthest-point selection: landmarks on the periphery make d(L, goal) - d(L, s) tight for the
-  // states between a landmark and the goal. Starts from the spot farthest from the first one.
-  std::vector<double> nearest(spots.size(), kInf);
-  auto farthest = [&]() {
-    std::size_t best = 0;
-    for (std::size_t i = 1; i < spots.size(); ++i) {
-      if (nearest[i] > nearest[best]) best = i;
-    }
-    return best;
-  };
-  auto add = [&](std::size_t idx) {
-    const core::Vec3& p = roadmap.nodes[spots[idx]].position;
-    for (std::size_t i = 0; i < spots.size(); ++i)
-      nearest[i] = std::min(nearest[i], (roadmap.nodes[spots[i]].position - p).norm());
-    out.landmarks_.push_back(spots[idx] * 2);  // ground mode
-  };
-  {
-    const core::Vec3& p0 = roadmap.nodes[spots[0]].position;
-    for (std::size_t i = 0; i < spots.size(); ++i)
-      nearest[i] = (roadmap.nodes[spots[i]].position - p0).norm();
-    add(farthest());
-  }
-  while (out.count() < std::min<int>(count, static_cast<int>(spots.size()))) {
-    const std::size_t next = farthest();
-    if (nearest[next] <= 0.0) break;
-    add(next);
-  }
+  // Farthest-point selection in cost space: each next landmark is the landing spot whose cost
+  // from every landmark so far is largest (unreachable spots are skipped), so landmarks spread
+  // over the periphery *and* behind costly barriers (inside an enclosure only reached by air),
+  // which makes d(L, goal) - d(L, s) tight for more queries than a Euclidean spread. The first
+  // is the spot farthest (Euclidean) from an arbitrary one. Sequential: each choice needs the
+  // previous Dijkstra runs.
+  const int k_max = std::min<int>(count, static_cast<int>(spots.size()));
   out.states_ = roadmap.size() * 2;
-  const int k_count = out.count();
-  out.from_.assign(out.states_ * static_cast<std::size_t>(k_count), kInf);
+  out.from_.assign(out.states_ * static_cast<std::size_t>(k_max), kInf);
   const double to_uas =
       ctx.energy->transitionCost(robot::LocomotionMode::kGround, robot::LocomotionMode::kAir);
   const double to_ugv =
       ctx.energy->transitionCost(robot::LocomotionMode::kAir, robot::LocomotionMode::kGround);
-  threads = std::clamp(threads, 1, k_count);
-  auto work = [&](int t) {
-    for (int k = t; k < k_count; k += threads)
-      dijkstraInto(roadmap, to_uas, to_ugv, out.landmarks_[static_cast<std::size_t>(k)], k, k_count,
-                   out.from_);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t)
-    pool.emplace_back(work, t);
-  work(0);
-  for (auto& th : pool)
-    th.join();
+  std::size_t next = 0;
+  {
+    const core::Vec3& p0 = roadmap.nodes[spots[0]].position;
+    double far = -1.0;
+    for (std::size_t i = 0; i < spots.size(); ++i) {
+      const double d = (roadmap.nodes[spots[i]].position - p0).norm();
+      if (d > far) {
+        far = d;
+        next = i;
+      }
+    }
+  }
+  std::vector<double> nearest(spots.size(), kInf);
+  for (int k = 0; k < k_max; ++k) {
+    out.landmarks_.push_back(spots[next] * 2);  // ground mode
+    dijkstraInto(roadmap, to_uas, to_ugv, out.landmarks_.back(), k, k_max, out.from_);
+    double far = 0.0;
+    for (std::size_t i = 0; i < spots.size(); ++i) {
+      const double d = out.from_[std::size_t(spots[i]) * 2 * std::size_t(k_max) + std::size_t(k)];
+      if (std::isfinite(d)) nearest[i] = std::min(nearest[i], d);
+      if (std::isfinite(nearest[i]) && nearest[i] > far) {
+        far = nearest[i];
+        next = i;
+      }
+    }
+    if (far <= 0.0) break;  // every reachable spot is a landmark already
+  }
+  if (out.count() < k_max) {  // compact the table to the landmarks actually chosen
+    const std::size_t kc = out.landmarks_.size();
+    std::vector<double> t(out.states_ * kc);
+    for (std::size_t st = 0; st < out.states_; ++st) {
+      for (std::size_t k = 0; k < kc; ++k)
+        t[st * kc + k] = out.from_[st * std::size_t(k_max) + k];
+    }
+    out.from_ = std::move(t);
+  }
   return out;
 }
 

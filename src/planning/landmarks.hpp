@@ -9,9 +9,10 @@
 // Why: the energy model's bound sees a straight drive to the goal; when the goal can only be
 // reached by flying (cast_arena's closed enclosure) the search would otherwise settle the whole
 // ground layer before paying for the flight. The landmark bound already contains the flight.
-// Cost: `count` Dijkstra runs over the roadmap at build time (run on `threads` threads) and
-// count × 2N doubles of memory; per query, one pass over the goal's in-edges and `count`
-// reads per expanded state (the table is laid out state-major, so they share a cache line).
+// Cost: `count` Dijkstra runs over the roadmap at build time, one after the other (~2.7 ms each
+// at 5k nodes, ~45 ms for the default 16), and count × 2N doubles of memory (1.2 MB at 5k
+// nodes); per query, one pass over the goal's in-edges and `count` reads per evaluated state
+// (the table is state-major: a state's row is two cache lines).
 
 #include <cstdint>
 #include <vector>
@@ -35,10 +36,9 @@ void forEachRoadmapTransition(const Roadmap& roadmap, double morph_to_uas, doubl
 class RoadmapLandmarks {
  public:
   RoadmapLandmarks() = default;
-  /// Chooses `count` landmarks (farthest-point spread over the ground landing spots, each in
-  /// ground mode) and runs one Dijkstra from each.
-  static RoadmapLandmarks build(const Roadmap& roadmap, const MmPrmContext& ctx, int count,
-                                int threads = 2);
+  /// Chooses up to `count` landmarks (farthest-point spread in cost space over the ground
+  /// landing spots, each in ground mode) and runs one Dijkstra from each.
+  static RoadmapLandmarks build(const Roadmap& roadmap, const MmPrmContext& ctx, int count);
 
   int count() const { return static_cast<int>(landmarks_.size()); }
   bool empty() const { return landmarks_.empty(); }

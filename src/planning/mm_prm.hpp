@@ -25,8 +25,8 @@ struct MmPrmParams {
   double max_air_height = 3.0;  ///< m above the ground plane (capped by profile and bounds)
   int threads = 2;              ///< edge validation threads (results do not depend on it)
   /// ALT landmarks for the query heuristic (planning/landmarks.hpp): one Dijkstra each at
-  /// build time; 0 disables them.
-  int landmarks = 8;
+  /// build time; 0 disables them. 16 keeps every cast_arena query at 5k nodes under 0.5 ms.
+  int landmarks = 16;
 };
 
 /// What the roadmap needs to know about the world and the robot.

@@ -33,4 +33,19 @@ void MultiModalPlan::computeTotals() {
   }
 }
 
+double polylineLength(const std::vector<core::Vec3>& pts) {
+  double l = 0.0;
+  for (std::size_t i = 1; i < pts.size(); ++i)
+    l += (pts[i] - pts[i - 1]).norm();
+  return l;
+}
+
+double polylineEnergy(const robot::EnergyModel& e, const std::vector<core::Vec3>& pts, bool air) {
+  double sum = 0.0;
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    sum += air ? e.flyingEdgeCost(pts[i - 1], pts[i]) : e.groundEdgeCost(pts[i - 1], pts[i]);
+  }
+  return sum;
+}
+
 }  // namespace morphnav::planning

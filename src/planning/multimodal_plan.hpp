@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/geometry.hpp"
+#include "robot/energy_model.hpp"
 #include "robot/locomotion_mode.hpp"
 
 namespace morphnav::planning {
@@ -38,5 +39,10 @@ struct MultiModalPlan {
   /// Sums the per-mode totals and counts transitions from the segments.
   void computeTotals();
 };
+
+/// Length of a polyline, m.
+double polylineLength(const std::vector<core::Vec3>& pts);
+/// Energy of driving (air = false: C_g per leg) or flying (C_f per leg) a polyline, J.
+double polylineEnergy(const robot::EnergyModel& e, const std::vector<core::Vec3>& pts, bool air);
 
 }  // namespace morphnav::planning

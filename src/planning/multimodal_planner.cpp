@@ -31,7 +31,7 @@ MultiModalPlanner::MultiModalPlanner(const world::Scenario& scenario,
 double MultiModalPlanner::build() {
   const core::RealClock stopwatch;  // measures computation time only
   roadmap_ = buildMmPrm(ctx_, params_);
-  landmarks_ = RoadmapLandmarks::build(roadmap_, ctx_, params_.landmarks, params_.threads);
+  landmarks_ = RoadmapLandmarks::build(roadmap_, ctx_, params_.landmarks);
   return stopwatch.now() * 1e3;
 }
 
@@ -41,13 +41,13 @@ MultiModalPlan MultiModalPlanner::plan(const MultiModalQuery& query, bool smooth
 
 std::size_t MultiModalPlanner::repair(const core::Aabb& region) {
   const std::size_t resampled = repairRoadmap(ctx_, roadmap_, region, params_);
-  landmarks_ = RoadmapLandmarks::build(roadmap_, ctx_, params_.landmarks, params_.threads);
+  landmarks_ = RoadmapLandmarks::build(roadmap_, ctx_, params_.landmarks);
   return resampled;
 }
 
 void MultiModalPlanner::load(const std::filesystem::path& path) {
   roadmap_ = Roadmap::load(path);
-  landmarks_ = RoadmapLandmarks::build(roadmap_, ctx_, params_.landmarks, params_.threads);
+  landmarks_ = RoadmapLandmarks::build(roadmap_, ctx_, params_.landmarks);
 }
 
 }  // namespace morphnav::planning

@@ -180,7 +180,8 @@ TEST(MmPrmBehaviour, OpenFieldNeverFlies) {
 TEST(MultiModalAStar, LandmarksCutExpansionsWhenTheGoalNeedsAFlight) {
   const auto w = testutil::MmPrmWorld::builtin("cast_arena");
   const auto roadmap = planning::buildMmPrm(w->ctx, {});
-  const auto landmarks = planning::RoadmapLandmarks::build(roadmap, w->ctx, 8);
+  const auto landmarks =
+      planning::RoadmapLandmarks::build(roadmap, w->ctx, planning::MmPrmParams{}.landmarks);
   MultiModalQuery q;
   q.start = w->sc.goals[0].position;
   q.goal = w->sc.goals[1].position;
