@@ -108,7 +108,8 @@ bool pairCosts(const MmPrmContext& ctx, const Roadmap& r, const std::vector<Flig
   const RoadmapNode& a = r.nodes[i];
   const RoadmapNode& b = r.nodes[j];
   out.j = j;
-  out.ground_ij = driveCost(ctx, a, b);
+  const bool both_ground = a.kind == NodeKind::kGround && b.kind == NodeKind::kGround;
+  out.ground_ij = both_ground ? driveCost(ctx, a, b) : kNoEdge;
   out.ground_ji = std::isfinite(out.ground_ij) ? driveCost(ctx, b, a) : kNoEdge;
   // As flightCost() both ways, validating the (symmetric) motion once.
   out.air_ij = out.air_ji = kNoEdge;
@@ -117,9 +118,9 @@ bool pairCosts(const MmPrmContext& ctx, const Roadmap& r, const std::vector<Flig
   if (can_fly) {
     const FlightEnd &ea = ends[i], &eb = ends[j];
     if (flightClear(ctx, ea.point, ea.clearance, eb.point, eb.clearance)) {
-      const auto& e = *ctx.energy;
-      out.air_ij = static_cast<float>(ea.up + e.flyingEdgeCost(ea.point, eb.point) + eb.down);
-      out.air_ji = static_cast<float>(eb.up + e.flyingEdgeCost(eb.point, ea.point) + ea.down);
+      const auto [ab, ba] = ctx.energy->flyingEdgeCostsBothWays(ea.point, eb.point);
+      out.air_ij = static_cast<float>(ea.up + ab + eb.down);
+      out.air_ji = static_cast<float>(eb.up + ba + ea.down);
     }
   }
   return std::isfinite(out.ground_ij) || std::isfinite(out.air_ij);

@@ -17,6 +17,9 @@
 // Every edge costs at least h of its own displacement, and h is sublinear (a norm plus a convex
 // positively homogeneous term, r_up + r_down >= 0), so h is admissible and consistent.
 
+#include <algorithm>
+#include <utility>
+
 #include "core/geometry.hpp"
 #include "robot/locomotion_mode.hpp"
 #include "robot/robot_profile.hpp"
@@ -42,6 +45,14 @@ class EnergyModel {
   double flyingEdgeCost(const core::Vec3& a, const core::Vec3& b) const;
   /// C_f before clamping (may be negative on steep descents with weak profiles).
   double flyingEdgeCostUnclamped(const core::Vec3& a, const core::Vec3& b) const;
+  /// {C_f(a, b), C_f(b, a)} with one square root (the roadmap builder's inner loop); equal to
+  /// two flyingEdgeCost() calls bit for bit.
+  std::pair<double, double> flyingEdgeCostsBothWays(const core::Vec3& a,
+                                                    const core::Vec3& b) const {
+    const double level = air_per_m_ * (b - a).norm();
+    const double climb = profile_.weightN() * (b.z() - a.z());
+    return {std::max(0.0, level + climb), std::max(0.0, level + (-climb))};
+  }
   /// C_t for a morph from `from` to `to`; 0 when from == to. Throws for MIP (reserved).
   double transitionCost(LocomotionMode from, LocomotionMode to) const;
   /// Time of a morph, s.

@@ -62,6 +62,24 @@ TEST(EnergyModel, FlyingEdgeDescentClampedAtZero) {
   EXPECT_DOUBLE_EQ(m.flyingEdgeCost(Vec3(0, 0, 2), Vec3(0, 0, 0)), 0.0);
 }
 
+// The roadmap builder's one-square-root form must give the very same costs (roadmap edges are
+// compared bit for bit with flightCost()).
+TEST(EnergyModel, FlyingCostsBothWaysEqualTwoSingleCalls) {
+  auto p = roundProfile();
+  p.power.hover_power_w = 40.0;  // also exercises the clamp
+  for (const auto& profile : {roundProfile(), p}) {
+    const robot::EnergyModel m(profile);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-3.0, 3.0);
+    for (int i = 0; i < 2000; ++i) {
+      const Vec3 a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng));
+      const auto [ab, ba] = m.flyingEdgeCostsBothWays(a, b);
+      EXPECT_EQ(ab, m.flyingEdgeCost(a, b));
+      EXPECT_EQ(ba, m.flyingEdgeCost(b, a));
+    }
+  }
+}
+
 TEST(EnergyModel, TransitionPerDirection) {
   const robot::EnergyModel m(roundProfile());
   EXPECT_DOUBLE_EQ(m.transitionCost(LocomotionMode::kGround, LocomotionMode::kAir), 192.0);
