@@ -20,7 +20,9 @@ void dijkstraInto(const Roadmap& r, double to_uas, double to_ugv, std::uint32_t 
   d[source] = 0.0;
   open.push({0.0, source});
   while (!open.empty()) {
-    const auto [du, u] = open.top();
+    // Plain copies, not structured bindings: the lambda below captures them.
+    const double du = open.top().first;
+    const std::uint32_t u = open.top().second;
     open.pop();
     if (du > d[u]) continue;
     forEachRoadmapTransition(r, to_uas, to_ugv, u / 2, u % 2 != 0,

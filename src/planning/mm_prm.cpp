@@ -387,7 +387,7 @@ std::size_t repairRoadmap(const MmPrmContext& ctx, Roadmap& roadmap, const core:
         edge.air_cost = flightCost(ctx, a, b);
         if (!std::isfinite(edge.ground_cost) && !std::isfinite(edge.air_cost)) continue;
       }
-      directed.push_back({static_cast<std::uint32_t>(new_index[i]), edge});
+      directed.emplace_back(static_cast<std::uint32_t>(new_index[i]), edge);
     }
   }
   out.setEdges(std::move(directed));

@@ -57,7 +57,7 @@ QueryGraph::QueryGraph(const Roadmap& roadmap, const MmPrmContext& ctx,
       std::vector<RoadmapEdge> tmp;
       edgesBetween(n, extra_[1], goalNode(), tmp);
       for (const auto& e : tmp)
-        into.push_back({i, e});
+        into.emplace_back(i, e);
     }
   }
   if ((extra_[0].position - extra_[1].position).squaredNorm() <= r2) {
@@ -137,7 +137,7 @@ MultiModalSearch searchMultiModal(const QueryGraph& graph, const MultiModalQuery
   MultiModalSearch out;
   std::uint32_t goal_state = 0;
   while (!open.empty()) {
-    const auto [f, s] = open.top();
+    const std::uint32_t s = open.top().second;  // not a structured binding: captured below
     open.pop();
     if (closed[s]) continue;
     closed[s] = 1;
@@ -164,7 +164,7 @@ MultiModalSearch searchMultiModal(const QueryGraph& graph, const MultiModalQuery
   out.cost = g[goal_state];
   for (std::uint32_t s = goal_state; s != std::numeric_limits<std::uint32_t>::max();
        s = parent[s]) {
-    out.states.push_back({s / 2, s % 2 != 0});
+    out.states.emplace_back(s / 2, s % 2 != 0);
   }
   std::reverse(out.states.begin(), out.states.end());
   return out;

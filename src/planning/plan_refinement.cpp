@@ -335,7 +335,12 @@ bool refineFlightEnds(const MmPrmContext& ctx, FlightEnds& f) {
   }
   for (int k = 0; k < 2; ++k) {
     if (!f.movable(k)) continue;
-    const core::Vec3 p = f.point(k), far = f.point(1 - k), from = f.neighbour(ctx, k);
+    // Copies on purpose: slideAlong() below moves the flight's end points.
+    // NOLINTNEXTLINE(performance-unnecessary-copy-initialization)
+    const core::Vec3 p = f.point(k);
+    // NOLINTNEXTLINE(performance-unnecessary-copy-initialization)
+    const core::Vec3 far = f.point(1 - k);
+    const core::Vec3 from = f.neighbour(ctx, k);
     const core::Vec3 away = awayFromObstacles(ctx, p);
     if (away.isZero()) continue;
     const core::Vec3 v(-away.y(), away.x(), 0.0);
