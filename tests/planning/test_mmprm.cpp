@@ -194,6 +194,24 @@ TEST(MultiModalAStar, LandmarksCutExpansionsWhenTheGoalNeedsAFlight) {
   EXPECT_LT(b.expansions * 4, a.expansions) << b.expansions << " vs " << a.expansions;
 }
 
+// Landmarks of another roadmap would make the heuristic meaningless: refused with a reason.
+TEST(MultiModalAStar, LandmarksOfAnotherRoadmapAreRefused) {
+  const auto w = testutil::MmPrmWorld::builtin("open_field");
+  planning::MmPrmParams small;
+  small.ground_nodes = 100;
+  small.air_nodes = 100;
+  const auto other = planning::buildMmPrm(w->ctx, small);
+  const auto roadmap = planning::buildMmPrm(w->ctx, {});
+  const auto landmarks = planning::RoadmapLandmarks::build(other, w->ctx, 4);
+  MultiModalQuery q;
+  q.start = w->sc.start.position;
+  q.goal = w->sc.goals.front().position;
+  const auto plan = planning::planMultiModal(roadmap, w->ctx, q, true, &landmarks);
+  EXPECT_FALSE(plan.feasible);
+  EXPECT_NE(plan.reason.find("landmarks were built for another roadmap"), std::string::npos)
+      << plan.reason;
+}
+
 TEST(MmPrmBehaviour, CastArenaTakesOffNearTheWallAndLandsInside) {
   const auto w = testutil::MmPrmWorld::builtin("cast_arena");
   const auto roadmap = planning::buildMmPrm(w->ctx, {});
