@@ -17,10 +17,10 @@ void put(std::ofstream& out, const T& v) {
 }
 
 template <typename T>
-T get(std::ifstream& in, const std::filesystem::path& path, const char* what) {
+T get(std::istream& in, const std::string& name, const char* what) {
   T v{};
   if (!in.read(reinterpret_cast<char*>(&v), sizeof(T))) {
-    throw RoadmapFileError(path.string() + ": truncated file (while reading " + what + ")");
+    throw RoadmapFileError(name + ": truncated file (while reading " + what + ")");
   }
   return v;
 }
@@ -118,25 +118,31 @@ void Roadmap::save(const std::filesystem::path& path) const {
 Roadmap Roadmap::load(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw RoadmapFileError(path.string() + ": cannot open");
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) throw RoadmapFileError(path.string() + ": cannot read its size");
+  return read(in, size, path.string());
+}
+
+Roadmap Roadmap::read(std::istream& in, std::uint64_t size, const std::string& name) {
+  const std::string& path = name;  // the messages name the source
   char magic[4] = {};
   if (!in.read(magic, 4) || std::memcmp(magic, kMagic, 4) != 0) {
-    throw RoadmapFileError(path.string() + ": not a morphnav roadmap (bad magic)");
+    throw RoadmapFileError(path + ": not a morphnav roadmap (bad magic)");
   }
   const auto version = get<std::uint32_t>(in, path, "version");
   if (version != kVersion) {
-    throw RoadmapFileError(path.string() + ": unsupported roadmap version " +
-                           std::to_string(version));
+    throw RoadmapFileError(path + ": unsupported roadmap version " + std::to_string(version));
   }
   Roadmap r;
   r.radius = get<double>(in, path, "radius");
   const auto n_nodes = get<std::uint64_t>(in, path, "node count");
   const auto n_edges = get<std::uint64_t>(in, path, "edge count");
   // Bound the counts by the file size before allocating anything.
-  const auto size = std::filesystem::file_size(path);
   const std::uint64_t need = 4 + 4 + 8 + 16 + n_nodes * 30 + (n_nodes + 1) * 4 + n_edges * 12;
   if (!std::isfinite(r.radius) || r.radius < 0 || n_nodes > (1u << 26) || n_edges > (1ull << 32) ||
       need != size) {
-    throw RoadmapFileError(path.string() + ": corrupt header (counts do not match the file size)");
+    throw RoadmapFileError(path + ": corrupt header (counts do not match the file size)");
   }
   r.nodes.resize(n_nodes);
   for (auto& n : r.nodes) {
@@ -146,7 +152,7 @@ Roadmap Roadmap::load(const std::filesystem::path& path) {
     n.surface = get<std::int32_t>(in, path, "node surface");
     n.landing = get<std::uint8_t>(in, path, "node flags") != 0;
     if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z) || kind > 1) {
-      throw RoadmapFileError(path.string() + ": corrupt node record");
+      throw RoadmapFileError(path + ": corrupt node record");
     }
     n.position = {x, y, z};
     n.kind = static_cast<NodeKind>(kind);
@@ -156,7 +162,7 @@ Roadmap Roadmap::load(const std::filesystem::path& path) {
     o = get<std::uint32_t>(in, path, "offsets");
   if (r.offsets.front() != 0 || r.offsets.back() != n_edges ||
       !std::is_sorted(r.offsets.begin(), r.offsets.end())) {
-    throw RoadmapFileError(path.string() + ": corrupt adjacency offsets");
+    throw RoadmapFileError(path + ": corrupt adjacency offsets");
   }
   r.edges.resize(n_edges);
   for (auto& e : r.edges) {
@@ -165,7 +171,7 @@ Roadmap Roadmap::load(const std::filesystem::path& path) {
     e.air_cost = get<float>(in, path, "edge");
     if (e.to >= n_nodes || std::isnan(e.ground_cost) || std::isnan(e.air_cost) ||
         e.ground_cost < 0 || e.air_cost < 0) {
-      throw RoadmapFileError(path.string() + ": corrupt edge record");
+      throw RoadmapFileError(path + ": corrupt edge record");
     }
   }
   r.rebuildModeAdjacency();

@@ -6,8 +6,10 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <istream>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "core/geometry.hpp"
@@ -79,6 +81,8 @@ class Roadmap {
   /// throws RoadmapFileError for truncated, corrupt or foreign files.
   void save(const std::filesystem::path& path) const;
   static Roadmap load(const std::filesystem::path& path);
+  /// The same from a stream of `size` bytes; `name` is used in the messages.
+  static Roadmap read(std::istream& in, std::uint64_t size, const std::string& name);
 };
 
 }  // namespace morphnav::planning

@@ -310,6 +310,25 @@ TEST(Roadmap, SaveLoadRoundTripAndCorruptFiles) {
   EXPECT_THROW(planning::Roadmap::load(dir / "missing.bin"), planning::RoadmapFileError);
 }
 
+// A roadmap file written by hand (tests/data/roadmaps/three_nodes.mnrm, the version-1 layout of
+// roadmap.hpp packed with Python's struct module), not by our writer: the reader's golden test.
+TEST(Roadmap, ReadsAHandWrittenVersion1File) {
+  const auto r = planning::Roadmap::load(std::filesystem::path(MORPHNAV_SOURCE_DIR) /
+                                         "tests/data/roadmaps/three_nodes.mnrm");
+  ASSERT_EQ(r.size(), 3u);
+  EXPECT_DOUBLE_EQ(r.radius, 1.2);
+  EXPECT_EQ(r.countNodes(planning::NodeKind::kGround), 2u);
+  EXPECT_TRUE(r.nodes[0].landing);
+  EXPECT_EQ(r.nodes[2].position, core::Vec3(0.5, 0.0, 1.0));
+  EXPECT_EQ(r.countEdges(true), 1u);   // 0 <-> 1 drives
+  EXPECT_EQ(r.countEdges(false), 3u);  // every pair flies
+  const auto& air = r.adjacency(true);
+  ASSERT_EQ(air.offsets.back(), 6u);
+  EXPECT_EQ(air.edges[air.offsets[1]].to, 0u);
+  EXPECT_FLOAT_EQ(air.edges[air.offsets[1]].cost, 880.0f);  // 1 -> 0 costs less than 0 -> 1
+  EXPECT_FLOAT_EQ(air.edges[air.offsets[0]].cost, 900.0f);
+}
+
 TEST(Roadmap, DeterministicForASeed) {
   const auto w = testutil::MmPrmWorld::builtin("platform");
   planning::MmPrmParams p;
