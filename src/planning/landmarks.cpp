@@ -10,9 +10,9 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Dijkstra from one state over the roadmap graph; writes column k of the state-major table.
-void dijkstraInto(const Roadmap& r, double to_uas, double to_ugv, std::uint32_t source, int k,
-                  int count, std::vector<double>& table) {
+// Exact costs from one state to every state of the roadmap graph (Dijkstra).
+std::vector<double> costsFrom(const Roadmap& r, double to_uas, double to_ugv,
+                              std::uint32_t source) {
   const std::size_t n = r.size() * 2;
   std::vector<double> d(n, kInf);
   using Item = std::pair<double, std::uint32_t>;
@@ -34,8 +34,7 @@ void dijkstraInto(const Roadmap& r, double to_uas, double to_ugv, std::uint32_t 
                                }
                              });
   }
-  for (std::size_t s = 0; s < n; ++s)
-    table[s * static_cast<std::size_t>(count) + static_cast<std::size_t>(k)] = d[s];
+  return d;
 }
 
 }  // namespace
@@ -54,9 +53,6 @@ RoadmapLandmarks RoadmapLandmarks::build(const Roadmap& roadmap, const MmPrmCont
   // which makes d(L, goal) - d(L, s) tight for more queries than a Euclidean spread. The first
   // is the spot farthest (Euclidean) from an arbitrary one. Sequential: each choice needs the
   // previous Dijkstra runs.
-  const int k_max = std::min<int>(count, static_cast<int>(spots.size()));
-  out.states_ = roadmap.size() * 2;
-  out.from_.assign(out.states_ * static_cast<std::size_t>(k_max), kInf);
   const double to_uas =
       ctx.energy->transitionCost(robot::LocomotionMode::kGround, robot::LocomotionMode::kAir);
   const double to_ugv =
@@ -73,13 +69,14 @@ RoadmapLandmarks RoadmapLandmarks::build(const Roadmap& roadmap, const MmPrmCont
       }
     }
   }
+  std::vector<std::vector<double>> columns;  // columns[k][state]
   std::vector<double> nearest(spots.size(), kInf);
-  for (int k = 0; k < k_max; ++k) {
+  while (static_cast<int>(columns.size()) < std::min<int>(count, static_cast<int>(spots.size()))) {
     out.landmarks_.push_back(spots[next] * 2);  // ground mode
-    dijkstraInto(roadmap, to_uas, to_ugv, out.landmarks_.back(), k, k_max, out.from_);
+    columns.push_back(costsFrom(roadmap, to_uas, to_ugv, out.landmarks_.back()));
     double far = 0.0;
     for (std::size_t i = 0; i < spots.size(); ++i) {
-      const double d = out.from_[std::size_t(spots[i]) * 2 * std::size_t(k_max) + std::size_t(k)];
+      const double d = columns.back()[std::size_t(spots[i]) * 2];
       if (std::isfinite(d)) nearest[i] = std::min(nearest[i], d);
       if (std::isfinite(nearest[i]) && nearest[i] > far) {
         far = nearest[i];
@@ -88,14 +85,12 @@ RoadmapLandmarks RoadmapLandmarks::build(const Roadmap& roadmap, const MmPrmCont
     }
     if (far <= 0.0) break;  // every reachable spot is a landmark already
   }
-  if (out.count() < k_max) {  // compact the table to the landmarks actually chosen
-    const std::size_t kc = out.landmarks_.size();
-    std::vector<double> t(out.states_ * kc);
-    for (std::size_t st = 0; st < out.states_; ++st) {
-      for (std::size_t k = 0; k < kc; ++k)
-        t[st * kc + k] = out.from_[st * std::size_t(k_max) + k];
-    }
-    out.from_ = std::move(t);
+  out.states_ = roadmap.size() * 2;
+  const std::size_t kc = columns.size();
+  out.from_.resize(out.states_ * kc);
+  for (std::size_t st = 0; st < out.states_; ++st) {
+    for (std::size_t k = 0; k < kc; ++k)
+      out.from_[st * kc + k] = columns[k][st];
   }
   return out;
 }

@@ -108,9 +108,11 @@ bool pairCosts(const MmPrmContext& ctx, const Roadmap& r, const std::vector<Flig
   const RoadmapNode& a = r.nodes[i];
   const RoadmapNode& b = r.nodes[j];
   out.j = j;
-  const bool both_ground = a.kind == NodeKind::kGround && b.kind == NodeKind::kGround;
-  out.ground_ij = both_ground ? driveCost(ctx, a, b) : kNoEdge;
-  out.ground_ji = std::isfinite(out.ground_ij) ? driveCost(ctx, b, a) : kNoEdge;
+  out.ground_ij = driveCost(ctx, a, b);
+  // GroundMotionValidator::motionValid is symmetric: the way back needs its cost, not a check.
+  out.ground_ji = std::isfinite(out.ground_ij)
+                      ? static_cast<float>(ctx.energy->groundEdgeCost(b.position, a.position))
+                      : kNoEdge;
   // As flightCost() both ways, validating the (symmetric) motion once.
   out.air_ij = out.air_ji = kNoEdge;
   const bool can_fly =

@@ -125,53 +125,52 @@ Roadmap Roadmap::load(const std::filesystem::path& path) {
 }
 
 Roadmap Roadmap::read(std::istream& in, std::uint64_t size, const std::string& name) {
-  const std::string& path = name;  // the messages name the source
   char magic[4] = {};
   if (!in.read(magic, 4) || std::memcmp(magic, kMagic, 4) != 0) {
-    throw RoadmapFileError(path + ": not a morphnav roadmap (bad magic)");
+    throw RoadmapFileError(name + ": not a morphnav roadmap (bad magic)");
   }
-  const auto version = get<std::uint32_t>(in, path, "version");
+  const auto version = get<std::uint32_t>(in, name, "version");
   if (version != kVersion) {
-    throw RoadmapFileError(path + ": unsupported roadmap version " + std::to_string(version));
+    throw RoadmapFileError(name + ": unsupported roadmap version " + std::to_string(version));
   }
   Roadmap r;
-  r.radius = get<double>(in, path, "radius");
-  const auto n_nodes = get<std::uint64_t>(in, path, "node count");
-  const auto n_edges = get<std::uint64_t>(in, path, "edge count");
+  r.radius = get<double>(in, name, "radius");
+  const auto n_nodes = get<std::uint64_t>(in, name, "node count");
+  const auto n_edges = get<std::uint64_t>(in, name, "edge count");
   // Bound the counts by the file size before allocating anything.
   const std::uint64_t need = 4 + 4 + 8 + 16 + n_nodes * 30 + (n_nodes + 1) * 4 + n_edges * 12;
   if (!std::isfinite(r.radius) || r.radius < 0 || n_nodes > (1u << 26) || n_edges > (1ull << 32) ||
       need != size) {
-    throw RoadmapFileError(path + ": corrupt header (counts do not match the file size)");
+    throw RoadmapFileError(name + ": corrupt header (counts do not match the file size)");
   }
   r.nodes.resize(n_nodes);
   for (auto& n : r.nodes) {
-    const double x = get<double>(in, path, "node"), y = get<double>(in, path, "node"),
-                 z = get<double>(in, path, "node");
-    const auto kind = get<std::uint8_t>(in, path, "node kind");
-    n.surface = get<std::int32_t>(in, path, "node surface");
-    n.landing = get<std::uint8_t>(in, path, "node flags") != 0;
+    const double x = get<double>(in, name, "node"), y = get<double>(in, name, "node"),
+                 z = get<double>(in, name, "node");
+    const auto kind = get<std::uint8_t>(in, name, "node kind");
+    n.surface = get<std::int32_t>(in, name, "node surface");
+    n.landing = get<std::uint8_t>(in, name, "node flags") != 0;
     if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z) || kind > 1) {
-      throw RoadmapFileError(path + ": corrupt node record");
+      throw RoadmapFileError(name + ": corrupt node record");
     }
     n.position = {x, y, z};
     n.kind = static_cast<NodeKind>(kind);
   }
   r.offsets.resize(n_nodes + 1);
   for (auto& o : r.offsets)
-    o = get<std::uint32_t>(in, path, "offsets");
+    o = get<std::uint32_t>(in, name, "offsets");
   if (r.offsets.front() != 0 || r.offsets.back() != n_edges ||
       !std::is_sorted(r.offsets.begin(), r.offsets.end())) {
-    throw RoadmapFileError(path + ": corrupt adjacency offsets");
+    throw RoadmapFileError(name + ": corrupt adjacency offsets");
   }
   r.edges.resize(n_edges);
   for (auto& e : r.edges) {
-    e.to = get<std::uint32_t>(in, path, "edge");
-    e.ground_cost = get<float>(in, path, "edge");
-    e.air_cost = get<float>(in, path, "edge");
+    e.to = get<std::uint32_t>(in, name, "edge");
+    e.ground_cost = get<float>(in, name, "edge");
+    e.air_cost = get<float>(in, name, "edge");
     if (e.to >= n_nodes || std::isnan(e.ground_cost) || std::isnan(e.air_cost) ||
         e.ground_cost < 0 || e.air_cost < 0) {
-      throw RoadmapFileError(path + ": corrupt edge record");
+      throw RoadmapFileError(name + ": corrupt edge record");
     }
   }
   r.rebuildModeAdjacency();

@@ -21,19 +21,24 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Textbook Dijkstra over the query graph's states (node * 2 + air), independent of the A* code.
-std::vector<double> dijkstraFrom(const planning::QueryGraph& g, std::uint32_t start_state) {
-  std::vector<double> d(g.nodeCount() * 2, kInf);
+// Textbook Dijkstra over n states from `sources`, independent of the A* code;
+// neighbours(u, relax) calls relax(v, cost) for every edge u -> v.
+template <typename Neighbours>
+std::vector<double> dijkstra(std::size_t n, const std::vector<std::uint32_t>& sources,
+                             Neighbours neighbours) {
+  std::vector<double> d(n, kInf);
   using Item = std::pair<double, std::uint32_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> pq;
-  d[start_state] = 0;
-  pq.push({0, start_state});
+  for (std::uint32_t s : sources) {
+    d[s] = 0;
+    pq.push({0, s});
+  }
   while (!pq.empty()) {
-    auto [du, u] = pq.top();
+    const double du = pq.top().first;
+    const std::uint32_t u = pq.top().second;
     pq.pop();
     if (du > d[u]) continue;
-    g.forEachEdge(u / 2, u % 2, [&](std::uint32_t to, bool air, double c) {
-      const std::uint32_t v = to * 2 + air;
+    neighbours(u, [&](std::uint32_t v, double c) {
       if (du + c < d[v]) {
         d[v] = du + c;
         pq.push({d[v], v});
@@ -43,6 +48,15 @@ std::vector<double> dijkstraFrom(const planning::QueryGraph& g, std::uint32_t st
   return d;
 }
 
+// Costs from a start state over the query graph's states (node * 2 + air).
+std::vector<double> dijkstraFrom(const planning::QueryGraph& g, std::uint32_t start_state) {
+  return dijkstra(g.nodeCount() * 2, {start_state}, [&](std::uint32_t u, auto&& relax) {
+    g.forEachEdge(u / 2, u % 2, [&](std::uint32_t to, bool air, double c) {
+      relax(to * 2 + (air ? 1u : 0u), c);
+    });
+  });
+}
+
 // Exact cost-to-go to the goal node (either mode, or ground mode only) for every state:
 // Dijkstra on reversed edges.
 std::vector<double> costToGo(const planning::QueryGraph& g, bool ground_only = false) {
@@ -50,29 +64,15 @@ std::vector<double> costToGo(const planning::QueryGraph& g, bool ground_only = f
   std::vector<std::vector<std::pair<std::uint32_t, double>>> rev(n);
   for (std::uint32_t s = 0; s < n; ++s) {
     g.forEachEdge(s / 2, s % 2, [&](std::uint32_t to, bool air, double c) {
-      rev[to * 2 + air].push_back({s, c});
+      rev[to * 2 + (air ? 1u : 0u)].emplace_back(s, c);
     });
   }
-  std::vector<double> d(n, kInf);
-  using Item = std::pair<double, std::uint32_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> pq;
-  for (std::uint32_t s : {g.goalNode() * 2, g.goalNode() * 2 + 1}) {
-    if (ground_only && s % 2 == 1) continue;
-    d[s] = 0;
-    pq.push({0, s});
-  }
-  while (!pq.empty()) {
-    auto [du, u] = pq.top();
-    pq.pop();
-    if (du > d[u]) continue;
-    for (auto [v, c] : rev[u]) {
-      if (du + c < d[v]) {
-        d[v] = du + c;
-        pq.push({d[v], v});
-      }
-    }
-  }
-  return d;
+  std::vector<std::uint32_t> goals{g.goalNode() * 2};
+  if (!ground_only) goals.push_back(g.goalNode() * 2 + 1);
+  return dijkstra(n, goals, [&](std::uint32_t u, auto&& relax) {
+    for (const auto& [v, c] : rev[u])
+      relax(v, c);
+  });
 }
 
 std::string randomWorldYaml(std::uint32_t seed) {
