@@ -173,7 +173,6 @@ BenchResult buildVsOmpl(const World& w, int n) {
         ours = planning::Roadmap{};
         ours.radius = full.radius;
         ours.nodes = full.nodes;
-        ours.offsets.assign(ours.nodes.size() + 1, 0);
         planning::connectNodes(ctx, ours, 0, 1);
       },
       repeats);
@@ -184,7 +183,6 @@ BenchResult buildVsOmpl(const World& w, int n) {
         planning::Roadmap r2;
         r2.radius = full.radius;
         r2.nodes = full.nodes;
-        r2.offsets.assign(r2.nodes.size() + 1, 0);
         planning::connectNodes(ctx, r2, 0, 2);
       },
       repeats);

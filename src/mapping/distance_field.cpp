@@ -164,4 +164,84 @@ bool DistanceField::segmentClear(const core::Vec3& a, const core::Vec3& b, doubl
   }
 }
 
+ClearBoxes::ClearBoxes(const DistanceField& field, double radius)
+    : field_(&field),
+      bx_(field.bx_),
+      by_(field.by_),
+      bz_(field.bz_),
+      block_size_(DistanceField::kBlock * field.resolution_) {
+  const double need = radius + std::sqrt(3.0) * field.resolution_;  // as blocksClear()
+  sums_.assign(std::size_t(bx_ + 1) * (by_ + 1) * (bz_ + 1), 0);
+  auto at = [&](int i, int j, int k) -> std::uint32_t& {
+    return sums_[(std::size_t(k) * (by_ + 1) + j) * (bx_ + 1) + i];
+  };
+  for (int k = 0; k < bz_; ++k) {
+    for (int j = 0; j < by_; ++j) {
+      for (int i = 0; i < bx_; ++i) {
+        const bool blocked = field.block_min_[(std::size_t(k) * by_ + j) * bx_ + i] < need;
+        at(i + 1, j + 1, k + 1) = (blocked ? 1u : 0u) + at(i, j + 1, k + 1) + at(i + 1, j, k + 1) +
+                                  at(i + 1, j + 1, k) - at(i, j, k + 1) - at(i, j + 1, k) -
+                                  at(i + 1, j, k) + at(i, j, k);
+      }
+    }
+  }
+}
+
+std::uint32_t ClearBoxes::count(int i0, int j0, int k0, int i1, int j1, int k1) const {
+  return sum(i1, j1, k1) - sum(i0, j1, k1) - sum(i1, j0, k1) - sum(i1, j1, k0) + sum(i0, j0, k1) +
+         sum(i0, j1, k0) + sum(i1, j0, k0) - sum(i0, j0, k0);
+}
+
+core::Aabb ClearBoxes::around(const core::Vec3& p, double reach) const {
+  const core::Aabb empty{core::Vec3::Ones(), core::Vec3::Zero()};
+  const DistanceField& f = *field_;
+  if (sums_.empty() || !f.bounds_.contains(p)) return empty;
+  const int nb[3] = {bx_, by_, bz_};
+  int lo[3], hi[3], lim_lo[3], lim_hi[3];  // block ranges, inclusive
+  for (int d = 0; d < 3; ++d) {
+    const double u = (p[d] - f.origin_[d]) / block_size_;
+    lo[d] = hi[d] = std::clamp(int(std::floor(u)), 0, nb[d] - 1);
+    lim_lo[d] = std::clamp(int(std::floor(u - reach / block_size_)), 0, nb[d] - 1);
+    lim_hi[d] = std::clamp(int(std::floor(u + reach / block_size_)), 0, nb[d] - 1);
+  }
+  auto clear = [&](const int* a, const int* b) {
+    return count(a[0], a[1], a[2], b[0] + 1, b[1] + 1, b[2] + 1) == 0;
+  };
+  if (!clear(lo, hi)) return empty;
+  // Round-robin over the six faces, one block layer at a time, so that the box stays as
+  // round as the free space allows.
+  bool open[6] = {true, true, true, true, true, true};
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (int face = 0; face < 6; ++face) {
+      if (!open[face]) continue;
+      const int d = face / 2;
+      const bool up = face % 2 == 1;
+      if (up ? hi[d] >= lim_hi[d] : lo[d] <= lim_lo[d]) {
+        open[face] = false;
+        continue;
+      }
+      int a[3] = {lo[0], lo[1], lo[2]}, b[3] = {hi[0], hi[1], hi[2]};
+      if (up) {
+        a[d] = b[d] = hi[d] + 1;
+      } else {
+        a[d] = b[d] = lo[d] - 1;
+      }
+      if (!clear(a, b)) {
+        open[face] = false;
+        continue;
+      }
+      (up ? hi[d] : lo[d]) += up ? 1 : -1;
+      grew = true;
+    }
+  }
+  constexpr double kMargin = 1e-6;
+  core::Aabb box;
+  for (int d = 0; d < 3; ++d) {
+    box.min[d] = std::max(f.origin_[d] + lo[d] * block_size_, f.bounds_.min[d]) + kMargin;
+    box.max[d] = std::min(f.origin_[d] + (hi[d] + 1) * block_size_, f.bounds_.max[d]) - kMargin;
+  }
+  return box;
+}
+
 }  // namespace morphnav::mapping

@@ -9,6 +9,7 @@
 // answers a query with one array read (~6 ns versus ~11 ns). dynamicEDT3D's strength,
 // incremental updates, matters less while a full rebuild costs tens of milliseconds.
 
+#include <cstdint>
 #include <vector>
 
 #include "core/geometry.hpp"
@@ -53,6 +54,7 @@ class DistanceField {
   bool blocksClear(const core::Vec3& a, const core::Vec3& b, double radius) const;
 
  private:
+  friend class ClearBoxes;
   bool cellOf(const core::Vec3& p, int& i, int& j, int& k) const;
   std::size_t index(int i, int j, int k) const {
     return (static_cast<std::size_t>(k) * ny_ + j) * nx_ + i;
@@ -68,6 +70,37 @@ class DistanceField {
   static constexpr int kBlock = 4;
   int bx_ = 0, by_ = 0, bz_ = 0;
   std::vector<float> block_min_;
+};
+
+/// Axis-aligned boxes of free space for one sphere radius: unions of the field's 4×4×4-voxel
+/// blocks that pass the blocksClear() test, grown greedily face by face around a point (the
+/// box-inflation step of safe-flight-corridor planners, Liu et al. 2017, on the block grid).
+/// distance() >= radius at every point inside a box, so a segment with both ends inside is
+/// clear: segmentClear() returns true for it. A box certifies in a few comparisons what a
+/// segment test decides by traversal, and near a wall it stretches along the wall, where
+/// clearance balls around the ends stay small.
+/// Cost: one summed-volume table over the block grid (1/64 of the field, built in the
+/// constructor); a face step is then an O(1) emptiness test (8 table reads), so a box of
+/// reach R costs at most 6 R / block size steps.
+class ClearBoxes {
+ public:
+  ClearBoxes(const DistanceField& field, double radius);
+  /// The box grown around p, no farther than `reach` from p's block on any side, clipped to
+  /// the field's bounds and shrunk by 1 µm so that rounding cannot move a point of a segment
+  /// inside it into a neighbouring block. Empty (min > max) when p's own block does not pass.
+  core::Aabb around(const core::Vec3& p, double reach) const;
+
+ private:
+  // Blocked blocks in [0, i) x [0, j) x [0, k).
+  std::uint32_t count(int i0, int j0, int k0, int i1, int j1, int k1) const;
+  std::uint32_t sum(int i, int j, int k) const {
+    return sums_[(std::size_t(k) * (by_ + 1) + j) * (bx_ + 1) + i];
+  }
+
+  const DistanceField* field_;
+  int bx_ = 0, by_ = 0, bz_ = 0;
+  double block_size_ = 0.0;
+  std::vector<std::uint32_t> sums_;
 };
 
 }  // namespace morphnav::mapping

@@ -29,8 +29,8 @@ void forEachRoadmapTransition(const Roadmap& roadmap, double morph_to_uas, doubl
   const RoadmapNode& n = roadmap.nodes[node];
   if (n.kind == NodeKind::kGround && n.landing) fn(node, !air, air ? morph_to_ugv : morph_to_uas);
   const auto& adj = roadmap.adjacency(air);
-  for (std::uint32_t k = adj.offsets[node]; k < adj.offsets[node + 1]; ++k)
-    fn(adj.edges[k].to, air, static_cast<double>(adj.edges[k].cost));
+  for (const Roadmap::ModeEdge* e = adj.begin(node); e != adj.end(node); ++e)
+    fn(e->to, air, static_cast<double>(e->cost));
 }
 
 class RoadmapLandmarks {

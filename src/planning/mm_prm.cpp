@@ -58,27 +58,6 @@ float flightEnergy(const MmPrmContext& ctx, const RoadmapNode& a, const core::Ve
                             e.flyingEdgeCost(pb, b.position));
 }
 
-// AirMotionValidator::motionValid(pa, pb) (symmetric), answered without sphere tracing when the
-// clearances at the two ends already cover the whole sweep. Between two points inside the field,
-// DistanceField::distance falls by at most their distance + sqrt(3) res (it is a voxel-centre
-// EDT less sqrt(3) res), so at a point t along the segment it is at least
-// max(clear_a - t, clear_b - (len - t)) - sqrt(3) res; when the minimum of that over the segment
-// is at least the UAS radius, every point segmentClear could sample passes. Same answers as the
-// trace (the OMPL benchmark checks the edge sets are identical), and in open space most roadmap
-// edges are decided by these two stored clearances alone.
-bool flightClear(const MmPrmContext& ctx, const core::Vec3& pa, float clear_a, const core::Vec3& pb,
-                 float clear_b) {
-  const auto& field = ctx.air->field();
-  const double len = (pb - pa).norm();
-  const double t = std::clamp(0.5 * (clear_a - clear_b + len), 0.0, len);
-  const double lower = std::max(clear_a - t, clear_b - (len - t)) -
-                       std::sqrt(3.0) * field.resolution() - 1e-4;  // float-rounded clearances
-  if (lower >= ctx.air->radius() && field.bounds().contains(pa) && field.bounds().contains(pb)) {
-    return true;
-  }
-  return ctx.air->motionValid(pa, pb);
-}
-
 // The costs of one neighbour pair (i, j), both directions; j is the neighbour of the owner i.
 struct PairCosts {
   std::uint32_t j = 0;
@@ -89,22 +68,71 @@ struct PairCosts {
 struct FlightEnd {
   core::Vec3 point;         // airPoint(): the node, or the take-off point above it
   float clearance = 0;      // DistanceField::distance at `point`
+  bool in_bounds = false;   // `point` inside the distance field's bounds
   double up = 0, down = 0;  // C_f of the vertical leg node -> point and point -> node
+  core::Aabb box{core::Vec3::Ones(), core::Vec3::Zero()};  // ClearBoxes::around(point); empty
 };
 
-FlightEnd flightEnd(const MmPrmContext& ctx, const RoadmapNode& n) {
+// Slack of the clearance certificates: the UAS radius, the field's sqrt(3) res under-report,
+// and the float rounding of the stored clearances.
+double certificateSlack(const MmPrmContext& ctx) {
+  return ctx.air->radius() + std::sqrt(3.0) * ctx.air->field().resolution() + 1e-4;
+}
+
+FlightEnd flightEnd(const MmPrmContext& ctx, const mapping::ClearBoxes& boxes, double radius,
+                    const RoadmapNode& n) {
   FlightEnd f;
   f.point = airPoint(ctx, n);
   f.clearance = static_cast<float>(ctx.air->field().distance(f.point));
+  f.in_bounds = ctx.air->field().bounds().contains(f.point);
   f.up = ctx.energy->flyingEdgeCost(n.position, f.point);
   f.down = ctx.energy->flyingEdgeCost(f.point, n.position);
+  // Its ball alone covers every pair within R: no box needed.
+  if (f.in_bounds && f.clearance - certificateSlack(ctx) < radius) {
+    f.box = boxes.around(f.point, radius);
+  }
   return f;
+}
+
+// The parameter s in [0, 1] up to which segment a -> b stays inside `box` (0 unless a is in it).
+double insideUpTo(const core::Aabb& box, const core::Vec3& a, const core::Vec3& b) {
+  if (!box.contains(a)) return 0.0;
+  double s = 1.0;
+  for (int d = 0; d < 3; ++d) {
+    const double delta = b[d] - a[d];
+    if (delta > 0.0) s = std::min(s, (box.max[d] - a[d]) / delta);
+    if (delta < 0.0) s = std::min(s, (box.min[d] - a[d]) / delta);
+  }
+  return s;
+}
+
+// AirMotionValidator::motionValid(ea.point, eb.point) (symmetric), answered without tracing
+// when certificates at the two ends cover the whole segment: each end's clearance ball (between
+// two points inside the field, DistanceField::distance falls by at most their distance +
+// sqrt(3) res, so it stays >= the UAS radius within clearance - slack of the end) and each
+// end's ClearBoxes box (distance >= radius everywhere inside it). Each certifies an interval
+// of the segment from its end; when the intervals from the two ends meet, every point
+// segmentClear could sample passes. Same answers as the trace (the OMPL benchmark checks the
+// edge sets are identical); in open space the balls decide, along walls the boxes.
+bool flightClear(const MmPrmContext& ctx, double slack, const FlightEnd& ea, const FlightEnd& eb,
+                 double len) {
+  if (ea.in_bounds && eb.in_bounds) {
+    double from_a = ea.clearance - slack, from_b = eb.clearance - slack;  // metres certified
+    if (from_a + from_b >= len) return true;
+    if (len > 0.0) {
+      from_a = std::max(from_a, len * insideUpTo(ea.box, ea.point, eb.point));
+      from_b = std::max(from_b, len * insideUpTo(eb.box, eb.point, ea.point));
+      if (from_a + from_b >= len) return true;
+    }
+  }
+  return ctx.air->motionValid(ea.point, eb.point);
 }
 
 // Both directions' costs of the pair; false when neither mode is valid. The flight costs are
 // flightEnergy()'s sums in the same order, so they equal flightCost() bit for bit.
-bool pairCosts(const MmPrmContext& ctx, const Roadmap& r, const std::vector<FlightEnd>& ends,
-               std::uint32_t i, std::uint32_t j, PairCosts& out) {
+bool pairCosts(const MmPrmContext& ctx, double slack, const Roadmap& r,
+               const std::vector<FlightEnd>& ends, std::uint32_t i, std::uint32_t j,
+               PairCosts& out) {
   const RoadmapNode& a = r.nodes[i];
   const RoadmapNode& b = r.nodes[j];
   out.j = j;
@@ -119,8 +147,9 @@ bool pairCosts(const MmPrmContext& ctx, const Roadmap& r, const std::vector<Flig
       (a.kind == NodeKind::kAir || a.landing) && (b.kind == NodeKind::kAir || b.landing);
   if (can_fly) {
     const FlightEnd &ea = ends[i], &eb = ends[j];
-    if (flightClear(ctx, ea.point, ea.clearance, eb.point, eb.clearance)) {
-      const auto [ab, ba] = ctx.energy->flyingEdgeCostsBothWays(ea.point, eb.point);
+    const double len = (eb.point - ea.point).norm();
+    if (flightClear(ctx, slack, ea, eb, len)) {
+      const auto [ab, ba] = ctx.energy->flyingEdgeCostsBothWays(ea.point, eb.point, len);
       out.air_ij = static_cast<float>(ea.up + ab + eb.down);
       out.air_ji = static_cast<float>(eb.up + ba + ea.down);
     }
@@ -170,37 +199,89 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
   KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree.buildIndex();
   const double r2 = roadmap.radius * roadmap.radius;
+  const mapping::ClearBoxes boxes(ctx.air->field(), ctx.air->radius());
   std::vector<FlightEnd> ends(n);
   for (std::size_t i = 0; i < n; ++i)
-    ends[i] = flightEnd(ctx, roadmap.nodes[i]);
+    ends[i] = flightEnd(ctx, boxes, roadmap.radius, roadmap.nodes[i]);
   // 1. Every new pair once, owned by its new node i: with an old node, or with a later new node.
   //    The pairs of node i are contiguous in its thread's list: [span[i].first, span[i].second).
   threads = std::max(1, threads);
   std::vector<core::LargeVector<PairCosts>> pairs(static_cast<std::size_t>(threads));
   std::vector<std::pair<std::uint32_t, std::uint32_t>> span(n, {0, 0});
+  // Neighbours come group by group: kGroup consecutive new nodes (spatially compact after the
+  // Z-order sort) share one k-d query of radius R + their spread around the centroid, and each
+  // member then filters the shared candidates by its own distance. One tree descent per group
+  // instead of per node (at 5k nodes the per-node queries were a quarter of the build); the
+  // pair set is the same as per-node queries: |q - c| <= |q - p| + |p - c| < R + spread.
+  constexpr std::size_t kGroup = 8;
+  const std::size_t groups = (n - first_new + kGroup - 1) / kGroup;
+  const double slack = certificateSlack(ctx);
   auto work = [&](int t) {
-    std::vector<std::pair<std::uint32_t, double>> hits;
+    std::vector<std::pair<std::uint32_t, double>> found;
+    // The group's candidates, structure of arrays, and one member's selection.
+    std::vector<double> cx, cy, cz;
+    std::vector<std::uint32_t> cj, pick;
     nanoflann::SearchParams sp;
     sp.sorted = false;
     auto& out = pairs[static_cast<std::size_t>(t)];
-    for (std::size_t i = first_new + static_cast<std::size_t>(t); i < n;
-         i += static_cast<std::size_t>(threads)) {
-      hits.clear();
-      tree.radiusSearch(roadmap.nodes[i].position.data(), r2, hits, sp);
-      span[i].first = static_cast<std::uint32_t>(out.size());
-      // Room for this thread's remaining nodes at this node's density (one growth at most).
-      if (out.capacity() - out.size() < hits.size()) {
-        out.reserve(out.size() +
-                    hits.size() * ((n - i) / static_cast<std::size_t>(threads) + 1) / 2);
+    std::size_t owned = 0;  // nodes whose pairs are in `out`
+    for (std::size_t g = static_cast<std::size_t>(t); g < groups;
+         g += static_cast<std::size_t>(threads)) {
+      const std::size_t lo = first_new + g * kGroup, hi = std::min(n, lo + kGroup);
+      core::Vec3 centre = core::Vec3::Zero();
+      for (std::size_t i = lo; i < hi; ++i)
+        centre += roadmap.nodes[i].position;
+      centre /= static_cast<double>(hi - lo);
+      double spread = 0.0;
+      for (std::size_t i = lo; i < hi; ++i)
+        spread = std::max(spread, (roadmap.nodes[i].position - centre).norm());
+      const double reach = roadmap.radius + spread + 1e-9;
+      found.clear();
+      tree.radiusSearch(centre.data(), reach * reach, found, sp);
+      // Earlier new nodes own their pairs with this group: drop them once for all members.
+      cx.clear();
+      cy.clear();
+      cz.clear();
+      cj.clear();
+      for (const auto& [j, d2] : found) {
+        if (j >= first_new && j < lo) continue;
+        cx.push_back(cloud.pts[j][0]);
+        cy.push_back(cloud.pts[j][1]);
+        cz.push_back(cloud.pts[j][2]);
+        cj.push_back(j);
       }
-      PairCosts c;
-      for (const auto& [j, d2] : hits) {
-        if (j == i || (j >= first_new && j < i)) continue;
-        if (pairCosts(ctx, roadmap, ends, static_cast<std::uint32_t>(i), j, c)) {
-          out.push_back(c);
+      const std::size_t m = cj.size();
+      pick.resize(m);
+      for (std::size_t i = lo; i < hi; ++i) {
+        const auto& p = cloud.pts[i];
+        // Branch-free selection (a quarter of the candidates pass, unpredictably): nanoflann's
+        // L2_Simple metric and test, term by term, and this node's share of the pairs.
+        std::size_t k = 0;
+        for (std::size_t c = 0; c < m; ++c) {
+          const double dx = p[0] - cx[c], dy = p[1] - cy[c], dz = p[2] - cz[c];
+          const std::uint32_t j = cj[c];
+          const bool keep =
+              (dx * dx + dy * dy + dz * dz < r2) & (j != i) & !((j >= first_new) & (j < i));
+          pick[k] = static_cast<std::uint32_t>(c);
+          k += keep ? 1u : 0u;
         }
+        span[i].first = static_cast<std::uint32_t>(out.size());
+        // Room for this thread's remaining nodes at the density seen so far (growth is rare:
+        // each one copies the whole list).
+        if (out.capacity() - out.size() < k) {
+          const std::size_t left = (n - i) / static_cast<std::size_t>(threads) + kGroup;
+          const std::size_t per_node = owned > 0 ? out.size() / owned + 1 : k;
+          out.reserve(out.size() + k + per_node * left * 5 / 4);
+        }
+        ++owned;
+        PairCosts c;
+        for (std::size_t s = 0; s < k; ++s) {
+          if (pairCosts(ctx, slack, roadmap, ends, static_cast<std::uint32_t>(i), cj[pick[s]], c)) {
+            out.push_back(c);
+          }
+        }
+        span[i].second = static_cast<std::uint32_t>(out.size());
       }
-      span[i].second = static_cast<std::uint32_t>(out.size());
     }
   };
   std::vector<std::thread> pool;
@@ -210,40 +291,65 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
   for (auto& th : pool)
     th.join();
 
-  // 2. CSR straight from the pair lists (no sort): old edges first, then the new pairs in owner
-  //    order, so the adjacency does not depend on the thread count.
+  // 2. Each mode's CSR straight from the pair lists (no sort): old edges first, then the new
+  //    pairs in owner order, so the adjacency does not depend on the thread count. A pair's
+  //    two directions are valid together (both motions are symmetric), so one test per mode.
   auto pairsOf = [&](std::size_t i) {
-    const auto& v = pairs[(i - first_new) % static_cast<std::size_t>(threads)];
+    const auto& v = pairs[(i - first_new) / kGroup % static_cast<std::size_t>(threads)];
     return std::pair{v.data() + span[i].first, v.data() + span[i].second};
   };
-  std::vector<std::uint32_t> offsets(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (i + 1 < roadmap.offsets.size())
-      offsets[i + 1] += roadmap.offsets[i + 1] - roadmap.offsets[i];
+  Roadmap::ModeAdjacency modes[2];
+  for (int m = 0; m < 2; ++m) {
+    const Roadmap::ModeAdjacency& old = roadmap.adjacency(m == 1);
+    auto& offsets = modes[m].offsets;
+    offsets.assign(n + 1, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      offsets[i + 1] = static_cast<std::uint32_t>(old.degree(i));
   }
   for (std::size_t i = first_new; i < n; ++i) {
     const auto [b, e] = pairsOf(i);
-    offsets[i + 1] += static_cast<std::uint32_t>(e - b);
-    for (const PairCosts* p = b; p != e; ++p)
-      ++offsets[p->j + 1];
+    for (const PairCosts* p = b; p != e; ++p) {
+      if (std::isfinite(p->ground_ij)) {
+        ++modes[0].offsets[i + 1];
+        ++modes[0].offsets[p->j + 1];
+      }
+      if (std::isfinite(p->air_ij)) {
+        ++modes[1].offsets[i + 1];
+        ++modes[1].offsets[p->j + 1];
+      }
+    }
   }
-  for (std::size_t i = 0; i < n; ++i)
-    offsets[i + 1] += offsets[i];
-  core::LargeVector<RoadmapEdge> edges(offsets[n]);
-  std::vector<std::uint32_t> cursor(offsets.begin(), offsets.end() - 1);
-  for (std::size_t i = 0; i + 1 < roadmap.offsets.size() && i < n; ++i) {
-    for (const RoadmapEdge* e = roadmap.begin(i); e != roadmap.end(i); ++e)
-      edges[cursor[i]++] = *e;
+  std::vector<std::uint32_t> cursor[2];
+  for (int m = 0; m < 2; ++m) {
+    auto& offsets = modes[m].offsets;
+    for (std::size_t i = 0; i < n; ++i)
+      offsets[i + 1] += offsets[i];
+    modes[m].edges.resize(offsets[n]);
+    cursor[m].resize(n);
+    const Roadmap::ModeAdjacency& old = roadmap.adjacency(m == 1);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t d = old.degree(i);
+      if (d > 0) std::copy(old.begin(i), old.begin(i) + d, modes[m].edges.data() + offsets[i]);
+      cursor[m][i] = offsets[i] + static_cast<std::uint32_t>(d);
+    }
   }
+  Roadmap::ModeEdge* ground = modes[0].edges.data();
+  Roadmap::ModeEdge* air = modes[1].edges.data();
   for (std::size_t i = first_new; i < n; ++i) {
     const auto [b, e] = pairsOf(i);
     const auto from = static_cast<std::uint32_t>(i);
     for (const PairCosts* p = b; p != e; ++p) {
-      edges[cursor[i]++] = {p->j, p->ground_ij, p->air_ij};
-      edges[cursor[p->j]++] = {from, p->ground_ji, p->air_ji};
+      if (std::isfinite(p->ground_ij)) {
+        ground[cursor[0][i]++] = {p->j, p->ground_ij};
+        ground[cursor[0][p->j]++] = {from, p->ground_ji};
+      }
+      if (std::isfinite(p->air_ij)) {
+        air[cursor[1][i]++] = {p->j, p->air_ij};
+        air[cursor[1][p->j]++] = {from, p->air_ji};
+      }
     }
   }
-  roadmap.setCsr(std::move(offsets), std::move(edges));
+  roadmap.setAdjacency(std::move(modes[0]), std::move(modes[1]));
 }
 
 namespace {
@@ -340,7 +446,6 @@ Roadmap buildMmPrm(const MmPrmContext& ctx, const MmPrmParams& params) {
   sampleGround(ctx, ctx.bounds, params.ground_nodes, rng, r.nodes);
   sampleAir(ctx, params, ctx.bounds, params.air_nodes, rng, r.nodes);
   sortSpatially(ctx.bounds, r.nodes);
-  r.offsets.assign(r.nodes.size() + 1, 0);
   connectNodes(ctx, r, 0, params.threads);
   return r;
 }
@@ -375,10 +480,9 @@ std::size_t repairRoadmap(const MmPrmContext& ctx, Roadmap& roadmap, const core:
   std::vector<std::pair<std::uint32_t, RoadmapEdge>> directed;
   for (std::size_t i = 0; i < n; ++i) {
     if (new_index[i] < 0) continue;
-    for (const RoadmapEdge* e = roadmap.begin(i); e != roadmap.end(i); ++e) {
-      if (new_index[e->to] < 0) continue;
-      RoadmapEdge edge = *e;
-      edge.to = static_cast<std::uint32_t>(new_index[e->to]);
+    for (RoadmapEdge edge : roadmap.edgesOf(i)) {
+      if (new_index[edge.to] < 0) continue;
+      edge.to = static_cast<std::uint32_t>(new_index[edge.to]);
       const auto& a = kept[static_cast<std::size_t>(new_index[i])];
       const auto& b = kept[edge.to];
       const core::Vec3 lo = a.position.cwiseMin(b.position), hi = a.position.cwiseMax(b.position);
@@ -407,7 +511,6 @@ std::size_t repairRoadmap(const MmPrmContext& ctx, Roadmap& roadmap, const core:
                out.nodes);
   sampleAir(ctx, params, changed, static_cast<int>(std::lround(params.air_nodes * volume_share)),
             rng, out.nodes);
-  out.offsets.resize(out.nodes.size() + 1, out.offsets.back());
   connectNodes(ctx, out, first_new, params.threads);
   roadmap = std::move(out);
   return roadmap.nodes.size() - first_new;

@@ -9,7 +9,8 @@ namespace morphnav::planning {
 namespace {
 
 constexpr char kMagic[4] = {'M', 'N', 'R', 'M'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;
+constexpr std::uint64_t kNodeRecordBytes = 30;  // 3 x f64, u8 kind, i32 surface, u8 flags
 
 template <typename T>
 void put(std::ofstream& out, const T& v) {
@@ -25,6 +26,69 @@ T get(std::istream& in, const std::string& name, const char* what) {
   return v;
 }
 
+// A packed array of trivially copyable records (the file is little-endian, as is every host
+// we build for).
+template <typename T>
+void getArray(std::istream& in, T* data, std::size_t count, const std::string& name,
+              const char* what) {
+  if (count > 0 &&
+      !in.read(reinterpret_cast<char*>(data), static_cast<std::streamsize>(count * sizeof(T)))) {
+    throw RoadmapFileError(name + ": truncated file (while reading " + what + ")");
+  }
+}
+
+void checkOffsets(const std::vector<std::uint32_t>& offsets, std::uint64_t edges,
+                  const std::string& name) {
+  if (offsets.front() != 0 || offsets.back() != edges ||
+      !std::is_sorted(offsets.begin(), offsets.end())) {
+    throw RoadmapFileError(name + ": corrupt adjacency offsets");
+  }
+}
+
+// One mode's CSR of `n_edges` edges over `n_nodes` nodes; costs must be finite (only valid
+// edges are stored).
+Roadmap::ModeAdjacency readAdjacency(std::istream& in, std::uint64_t n_nodes, std::uint64_t n_edges,
+                                     const std::string& name, const char* mode) {
+  Roadmap::ModeAdjacency m;
+  m.offsets.resize(n_nodes + 1);
+  getArray(in, m.offsets.data(), m.offsets.size(), name, "offsets");
+  checkOffsets(m.offsets, n_edges, name);
+  static_assert(sizeof(Roadmap::ModeEdge) == 8, "ModeEdge is stored packed");
+  m.edges.resize(n_edges);
+  getArray(in, m.edges.data(), m.edges.size(), name, "edges");
+  for (const auto& e : m.edges) {
+    if (e.to >= n_nodes || !std::isfinite(e.cost) || e.cost < 0) {
+      throw RoadmapFileError(name + ": corrupt " + mode + " edge record");
+    }
+  }
+  return m;
+}
+
+// Version 1: one edge list with both modes' costs (infinity where a mode is invalid).
+void readCombinedEdges(std::istream& in, std::uint64_t n_edges, const std::string& name,
+                       Roadmap& r) {
+  std::vector<std::uint32_t> offsets(r.size() + 1);
+  getArray(in, offsets.data(), offsets.size(), name, "offsets");
+  checkOffsets(offsets, n_edges, name);
+  std::vector<std::pair<std::uint32_t, RoadmapEdge>> directed;
+  directed.reserve(n_edges);
+  std::uint32_t from = 0;
+  for (std::uint64_t k = 0; k < n_edges; ++k) {
+    while (offsets[from + 1] <= k)
+      ++from;
+    RoadmapEdge e;
+    e.to = get<std::uint32_t>(in, name, "edge");
+    e.ground_cost = get<float>(in, name, "edge");
+    e.air_cost = get<float>(in, name, "edge");
+    if (e.to >= r.size() || std::isnan(e.ground_cost) || std::isnan(e.air_cost) ||
+        e.ground_cost < 0 || e.air_cost < 0) {
+      throw RoadmapFileError(name + ": corrupt edge record");
+    }
+    directed.emplace_back(from, e);
+  }
+  r.setEdges(std::move(directed));
+}
+
 }  // namespace
 
 std::size_t Roadmap::countNodes(NodeKind kind) const {
@@ -33,70 +97,79 @@ std::size_t Roadmap::countNodes(NodeKind kind) const {
 }
 
 std::size_t Roadmap::countEdges(bool ground_mode) const {
+  const ModeAdjacency& m = adjacency(!ground_mode);
   std::size_t n = 0;
   for (std::size_t i = 0; i < nodes.size(); ++i) {
-    for (const RoadmapEdge* e = begin(i); e != end(i); ++e) {
-      if (e->to > i && std::isfinite(ground_mode ? e->ground_cost : e->air_cost)) ++n;
-    }
+    for (const ModeEdge* e = m.begin(i); e != m.end(i); ++e)
+      n += e->to > i ? 1u : 0u;
   }
   return n;
+}
+
+std::vector<RoadmapEdge> Roadmap::edgesOf(std::size_t i) const {
+  std::vector<RoadmapEdge> out;
+  for (const ModeEdge* e = ground_.begin(i); e != ground_.end(i); ++e)
+    out.push_back({e->to, e->cost, kNoEdge});
+  for (const ModeEdge* e = air_.begin(i); e != air_.end(i); ++e)
+    out.push_back({e->to, kNoEdge, e->cost});
+  std::sort(out.begin(), out.end(), [](const RoadmapEdge& a, const RoadmapEdge& b) {
+    return a.to != b.to ? a.to < b.to : std::isfinite(a.ground_cost) > std::isfinite(b.ground_cost);
+  });
+  // A pair valid in both modes is one ground and one air entry: merge them.
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    if (kept > 0 && out[kept - 1].to == out[k].to) {
+      out[kept - 1].air_cost = out[k].air_cost;
+    } else {
+      out[kept++] = out[k];
+    }
+  }
+  out.resize(kept);
+  return out;
 }
 
 void Roadmap::setEdges(std::vector<std::pair<std::uint32_t, RoadmapEdge>> directed) {
   std::sort(directed.begin(), directed.end(), [](const auto& a, const auto& b) {
     return a.first != b.first ? a.first < b.first : a.second.to < b.second.to;
   });
-  offsets.assign(nodes.size() + 1, 0);
-  edges.clear();
-  edges.reserve(directed.size());
-  for (const auto& [from, e] : directed) {
-    ++offsets[from + 1];
-    edges.push_back(e);
-  }
-  for (std::size_t i = 0; i < nodes.size(); ++i)
-    offsets[i + 1] += offsets[i];
-  rebuildModeAdjacency();
-}
-
-void Roadmap::setCsr(std::vector<std::uint32_t> csr_offsets,
-                     core::LargeVector<RoadmapEdge> csr_edges) {
-  if (csr_offsets.size() != nodes.size() + 1 || csr_offsets.back() != csr_edges.size()) {
-    throw std::invalid_argument("Roadmap::setCsr: offsets do not match the nodes and edges");
-  }
-  offsets = std::move(csr_offsets);
-  edges = std::move(csr_edges);
-  rebuildModeAdjacency();
-}
-
-void Roadmap::rebuildModeAdjacency() {
-  // Two passes (count, then fill) so that each array is allocated once at its final size.
   for (bool air : {false, true}) {
     ModeAdjacency& m = air ? air_ : ground_;
-    auto costOf = [air](const RoadmapEdge& e) { return air ? e.air_cost : e.ground_cost; };
     m.offsets.assign(nodes.size() + 1, 0);
-    for (std::size_t i = 0; i < nodes.size(); ++i) {
-      std::uint32_t count = 0;
-      for (const RoadmapEdge* e = begin(i); e != end(i); ++e)
-        count += std::isfinite(costOf(*e)) ? 1u : 0u;
-      m.offsets[i + 1] = m.offsets[i] + count;
+    m.edges.clear();
+    for (const auto& [from, e] : directed) {
+      const float c = air ? e.air_cost : e.ground_cost;
+      if (!std::isfinite(c)) continue;
+      ++m.offsets[from + 1];
+      m.edges.push_back({e.to, c});
     }
-    m.edges.resize(m.offsets.back());
-    ModeEdge* out = m.edges.data();
-    for (const RoadmapEdge& e : edges) {
-      const float c = costOf(e);
-      if (std::isfinite(c)) *out++ = {e.to, c};
+    for (std::size_t i = 0; i < nodes.size(); ++i)
+      m.offsets[i + 1] += m.offsets[i];
+  }
+}
+
+void Roadmap::setAdjacency(ModeAdjacency ground, ModeAdjacency air) {
+  for (const ModeAdjacency* m : {&ground, &air}) {
+    if (m->offsets.size() != nodes.size() + 1 || m->offsets.back() != m->edges.size()) {
+      throw std::invalid_argument("Roadmap::setAdjacency: offsets do not match nodes and edges");
     }
   }
+  ground_ = std::move(ground);
+  air_ = std::move(air);
 }
 
 void Roadmap::save(const std::filesystem::path& path) const {
   std::ofstream out(path, std::ios::binary);
   if (!out) throw RoadmapFileError(path.string() + ": cannot write");
+  // Nodes without edges yet (a partly built roadmap) are written with empty rows.
+  ModeAdjacency modes[2] = {ground_, air_};
+  for (ModeAdjacency& m : modes)
+    m.offsets.resize(nodes.size() + 1, m.offsets.back());
   out.write(kMagic, 4);
   put(out, kVersion);
   put(out, radius);
   put(out, static_cast<std::uint64_t>(nodes.size()));
-  put(out, static_cast<std::uint64_t>(edges.size()));
+  put(out, static_cast<std::uint64_t>(modes[0].edges.size()));
+  put(out, static_cast<std::uint64_t>(modes[1].edges.size()));
   for (const auto& n : nodes) {
     put(out, n.position.x());
     put(out, n.position.y());
@@ -105,12 +178,11 @@ void Roadmap::save(const std::filesystem::path& path) const {
     put(out, n.surface);
     put(out, static_cast<std::uint8_t>(n.landing));
   }
-  for (std::uint32_t o : offsets)
-    put(out, o);
-  for (const auto& e : edges) {
-    put(out, e.to);
-    put(out, e.ground_cost);
-    put(out, e.air_cost);
+  for (const ModeAdjacency& m : modes) {
+    out.write(reinterpret_cast<const char*>(m.offsets.data()),
+              static_cast<std::streamsize>(m.offsets.size() * sizeof(std::uint32_t)));
+    out.write(reinterpret_cast<const char*>(m.edges.data()),
+              static_cast<std::streamsize>(m.edges.size() * sizeof(ModeEdge)));
   }
   if (!out) throw RoadmapFileError(path.string() + ": write error");
 }
@@ -130,19 +202,28 @@ Roadmap Roadmap::read(std::istream& in, std::uint64_t size, const std::string& n
     throw RoadmapFileError(name + ": not a morphnav roadmap (bad magic)");
   }
   const auto version = get<std::uint32_t>(in, name, "version");
-  if (version != kVersion) {
+  if (version != 1 && version != kVersion) {
     throw RoadmapFileError(name + ": unsupported roadmap version " + std::to_string(version));
   }
   Roadmap r;
   r.radius = get<double>(in, name, "radius");
   const auto n_nodes = get<std::uint64_t>(in, name, "node count");
-  const auto n_edges = get<std::uint64_t>(in, name, "edge count");
+  // Version 1: one combined edge count; version 2: ground, then air.
+  const auto n_first = get<std::uint64_t>(in, name, "edge count");
+  const auto n_second = version == 1 ? 0 : get<std::uint64_t>(in, name, "edge count");
   // Bound the counts by the file size before allocating anything.
-  const std::uint64_t need = 4 + 4 + 8 + 16 + n_nodes * 30 + (n_nodes + 1) * 4 + n_edges * 12;
-  if (!std::isfinite(r.radius) || r.radius < 0 || n_nodes > (1u << 26) || n_edges > (1ull << 32) ||
-      need != size) {
-    throw RoadmapFileError(name + ": corrupt header (counts do not match the file size)");
+  constexpr std::uint64_t kMaxNodes = 1u << 26, kMaxEdges = 1ull << 32;
+  bool sane = std::isfinite(r.radius) && r.radius >= 0 && n_nodes <= kMaxNodes &&
+              n_first <= kMaxEdges && n_second <= kMaxEdges;
+  if (sane) {
+    const std::uint64_t need =
+        version == 1
+            ? 4 + 4 + 8 + 16 + n_nodes * kNodeRecordBytes + (n_nodes + 1) * 4 + n_first * 12
+            : 4 + 4 + 8 + 24 + n_nodes * kNodeRecordBytes + 2 * (n_nodes + 1) * 4 +
+                  (n_first + n_second) * sizeof(ModeEdge);
+    sane = need == size;
   }
+  if (!sane) throw RoadmapFileError(name + ": corrupt header (counts do not match the file size)");
   r.nodes.resize(n_nodes);
   for (auto& n : r.nodes) {
     const double x = get<double>(in, name, "node"), y = get<double>(in, name, "node"),
@@ -156,24 +237,12 @@ Roadmap Roadmap::read(std::istream& in, std::uint64_t size, const std::string& n
     n.position = {x, y, z};
     n.kind = static_cast<NodeKind>(kind);
   }
-  r.offsets.resize(n_nodes + 1);
-  for (auto& o : r.offsets)
-    o = get<std::uint32_t>(in, name, "offsets");
-  if (r.offsets.front() != 0 || r.offsets.back() != n_edges ||
-      !std::is_sorted(r.offsets.begin(), r.offsets.end())) {
-    throw RoadmapFileError(name + ": corrupt adjacency offsets");
+  if (version == 1) {
+    readCombinedEdges(in, n_first, name, r);
+  } else {
+    r.ground_ = readAdjacency(in, n_nodes, n_first, name, "ground");
+    r.air_ = readAdjacency(in, n_nodes, n_second, name, "air");
   }
-  r.edges.resize(n_edges);
-  for (auto& e : r.edges) {
-    e.to = get<std::uint32_t>(in, name, "edge");
-    e.ground_cost = get<float>(in, name, "edge");
-    e.air_cost = get<float>(in, name, "edge");
-    if (e.to >= n_nodes || std::isnan(e.ground_cost) || std::isnan(e.air_cost) ||
-        e.ground_cost < 0 || e.air_cost < 0) {
-      throw RoadmapFileError(name + ": corrupt edge record");
-    }
-  }
-  r.rebuildModeAdjacency();
   return r;
 }
 

@@ -1,8 +1,9 @@
 #pragma once
 // The multi-modal roadmap (MM-PRM graph): ground nodes on drivable surfaces, air nodes in free
 // space, and for every pair within the connection radius the energy cost of driving and of
-// flying between them (infinity where that mode's motion is invalid). Stored as CSR adjacency
-// with directed costs (flying up costs more than flying down).
+// flying between them (infinity where that mode's motion is invalid). Stored as one CSR
+// adjacency per mode with directed costs (flying up costs more than flying down): the search
+// reads exactly these arrays, and a build writes each edge once.
 
 #include <cstdint>
 #include <filesystem>
@@ -43,25 +44,12 @@ class RoadmapFileError : public std::runtime_error {
 class Roadmap {
  public:
   std::vector<RoadmapNode> nodes;
-  /// CSR: edges of node i are edges[offsets[i] .. offsets[i+1]).
-  std::vector<std::uint32_t> offsets{0};
-  core::LargeVector<RoadmapEdge> edges;
   double radius = 0.0;  ///< connection radius R the roadmap was built with
 
-  std::size_t size() const { return nodes.size(); }
-  std::size_t countNodes(NodeKind kind) const;
-  /// Number of undirected neighbour pairs with a valid edge in that mode.
-  std::size_t countEdges(bool ground_mode) const;
-  const RoadmapEdge* begin(std::size_t i) const { return edges.data() + offsets[i]; }
-  const RoadmapEdge* end(std::size_t i) const { return edges.data() + offsets[i + 1]; }
-
-  /// Builds the CSR arrays from directed (from, edge) pairs; sorts for determinism.
-  void setEdges(std::vector<std::pair<std::uint32_t, RoadmapEdge>> directed);
-  /// Takes ready CSR arrays (offsets.size() == size() + 1, offsets.back() == edges.size()).
-  void setCsr(std::vector<std::uint32_t> csr_offsets, core::LargeVector<RoadmapEdge> csr_edges);
-
-  /// Per-mode adjacency derived from `edges` (only the valid edges of that mode), so a search
-  /// in one mode never walks the other mode's edges. Rebuilt by setEdges() and load().
+  /// One mode's graph as CSR: the edges out of node i are edges[offsets[i] .. offsets[i+1]),
+  /// each with that mode's directed cost. Only valid edges are stored, so a search in one mode
+  /// never walks the other mode's edges. Offsets may be shorter than nodes + 1 while nodes
+  /// are being added (the missing nodes have no edges yet).
   struct ModeEdge {
     std::uint32_t to;
     float cost;
@@ -69,20 +57,40 @@ class Roadmap {
   struct ModeAdjacency {
     std::vector<std::uint32_t> offsets{0};
     core::LargeVector<ModeEdge> edges;
+    std::size_t degree(std::size_t i) const {
+      return i + 1 < offsets.size() ? offsets[i + 1] - offsets[i] : 0;
+    }
+    const ModeEdge* begin(std::size_t i) const { return edges.data() + offsets[i]; }
+    const ModeEdge* end(std::size_t i) const { return begin(i) + degree(i); }
   };
+
+  std::size_t size() const { return nodes.size(); }
+  std::size_t countNodes(NodeKind kind) const;
+  /// Number of undirected neighbour pairs with a valid edge in that mode.
+  std::size_t countEdges(bool ground_mode) const;
+
+  /// The graph of one mode (the storage itself: no copy).
   const ModeAdjacency& adjacency(bool air) const { return air ? air_ : ground_; }
-  void rebuildModeAdjacency();
+  /// Both modes' edges out of node i merged by target, sorted by `to` (kNoEdge for the mode a
+  /// pair is invalid in). O(degree log degree): for repair and inspection, not for searches.
+  std::vector<RoadmapEdge> edgesOf(std::size_t i) const;
 
- private:
-  ModeAdjacency ground_, air_;
+  /// Builds both modes' CSR from directed (from, edge) pairs; sorts for determinism.
+  void setEdges(std::vector<std::pair<std::uint32_t, RoadmapEdge>> directed);
+  /// Takes ready per-mode CSR arrays (offsets.size() == size() + 1, offsets.back() ==
+  /// edges.size(), targets < size()); throws std::invalid_argument otherwise.
+  void setAdjacency(ModeAdjacency ground, ModeAdjacency air);
 
- public:
-  /// Binary file (magic "MNRM", version 1, little-endian). load() validates every field and
+  /// Binary file (magic "MNRM", little-endian). Version 2 stores the two modes' CSR arrays;
+  /// version-1 files (one combined edge list) are still read. load() validates every field and
   /// throws RoadmapFileError for truncated, corrupt or foreign files.
   void save(const std::filesystem::path& path) const;
   static Roadmap load(const std::filesystem::path& path);
   /// The same from a stream of `size` bytes; `name` is used in the messages.
   static Roadmap read(std::istream& in, std::uint64_t size, const std::string& name);
+
+ private:
+  ModeAdjacency ground_, air_;
 };
 
 }  // namespace morphnav::planning

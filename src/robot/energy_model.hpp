@@ -49,7 +49,12 @@ class EnergyModel {
   /// two flyingEdgeCost() calls bit for bit.
   std::pair<double, double> flyingEdgeCostsBothWays(const core::Vec3& a,
                                                     const core::Vec3& b) const {
-    const double level = air_per_m_ * (b - a).norm();
+    return flyingEdgeCostsBothWays(a, b, (b - a).norm());
+  }
+  /// The same with the caller's `distance` == (b - a).norm().
+  std::pair<double, double> flyingEdgeCostsBothWays(const core::Vec3& a, const core::Vec3& b,
+                                                    double distance) const {
+    const double level = air_per_m_ * distance;
     const double climb = profile_.weightN() * (b.z() - a.z());
     return {std::max(0.0, level + climb), std::max(0.0, level + (-climb))};
   }

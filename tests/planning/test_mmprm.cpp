@@ -296,11 +296,14 @@ TEST(Roadmap, SaveLoadRoundTripAndCorruptFiles) {
   r.save(dir / "r.bin");
   const auto l = planning::Roadmap::load(dir / "r.bin");
   ASSERT_EQ(l.nodes.size(), r.nodes.size());
-  ASSERT_EQ(l.edges.size(), r.edges.size());
-  EXPECT_EQ(l.offsets, r.offsets);
-  for (std::size_t i = 0; i < r.edges.size(); ++i) {
-    EXPECT_EQ(l.edges[i].to, r.edges[i].to);
-    EXPECT_EQ(l.edges[i].air_cost, r.edges[i].air_cost);
+  for (bool air : {false, true}) {
+    const auto &la = l.adjacency(air), &ra = r.adjacency(air);
+    EXPECT_EQ(la.offsets, ra.offsets);
+    ASSERT_EQ(la.edges.size(), ra.edges.size());
+    for (std::size_t i = 0; i < ra.edges.size(); ++i) {
+      EXPECT_EQ(la.edges[i].to, ra.edges[i].to);
+      EXPECT_EQ(la.edges[i].cost, ra.edges[i].cost);
+    }
   }
   // Truncated, foreign and corrupted files are rejected with a reason.
   std::filesystem::resize_file(dir / "r.bin", std::filesystem::file_size(dir / "r.bin") / 2);
@@ -337,11 +340,17 @@ TEST(Roadmap, DeterministicForASeed) {
   const auto a = planning::buildMmPrm(w->ctx, p);
   p.threads = 1;
   const auto b = planning::buildMmPrm(w->ctx, p);
-  ASSERT_EQ(a.edges.size(), b.edges.size());
   for (std::size_t i = 0; i < a.nodes.size(); ++i)
     EXPECT_EQ(a.nodes[i].position, b.nodes[i].position);
-  for (std::size_t i = 0; i < a.edges.size(); ++i)
-    EXPECT_EQ(a.edges[i].to, b.edges[i].to);
+  for (bool air : {false, true}) {
+    const auto &aa = a.adjacency(air), &ba = b.adjacency(air);
+    EXPECT_EQ(aa.offsets, ba.offsets);
+    ASSERT_EQ(aa.edges.size(), ba.edges.size());
+    for (std::size_t i = 0; i < aa.edges.size(); ++i) {
+      EXPECT_EQ(aa.edges[i].to, ba.edges[i].to);
+      EXPECT_EQ(aa.edges[i].cost, ba.edges[i].cost);
+    }
+  }
 }
 
 TEST(Roadmap, RepairAfterAMapChangeLeavesNoStaleEdges) {
@@ -366,7 +375,8 @@ TEST(Roadmap, RepairAfterAMapChangeLeavesNoStaleEdges) {
   std::size_t checked = 0;
   for (std::size_t i = 0; i < roadmap.size(); ++i) {
     const auto& a = roadmap.nodes[i];
-    for (const auto* e = roadmap.begin(i); e != roadmap.end(i); ++e) {
+    for (const auto& edge : roadmap.edgesOf(i)) {
+      const auto* e = &edge;
       const auto& b = roadmap.nodes[e->to];
       EXPECT_EQ(std::isfinite(e->air_cost), std::isfinite(planning::flightCost(after.ctx, a, b)))
           << a.position.transpose() << " (" << int(a.kind) << a.landing << ") -> "
