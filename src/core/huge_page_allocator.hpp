@@ -11,6 +11,8 @@
 #include <cstdlib>
 #include <memory>
 #include <new>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace morphnav::core {
@@ -34,6 +36,16 @@ struct HugePageAllocator {
     if (posix_memalign(&p, kHugePageBytes, rounded) != 0) throw std::bad_alloc();
     (void)madvise(p, rounded, MADV_HUGEPAGE);  // advisory: failure only loses the speed-up
     return static_cast<T*>(p);
+  }
+  /// Default-initialises: resize() of a trivial type leaves the memory as the kernel gave it
+  /// (zero pages) instead of writing every element, which would fault each page in early.
+  template <typename U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
   }
   void deallocate(T* p, std::size_t n) noexcept {
     if (n * sizeof(T) < kThresholdBytes) {

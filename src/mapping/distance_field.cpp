@@ -148,8 +148,75 @@ bool DistanceField::blocksClear(const core::Vec3& a, const core::Vec3& b, double
   return false;
 }
 
+bool DistanceField::voxelsClear(const core::Vec3& a, const core::Vec3& b, double radius) const {
+  if (dist_.empty()) return false;
+  // Both ends 1 µm inside the bounds: no sample of the trace can round out of them.
+  constexpr double kInside = 1e-6;
+  for (int d = 0; d < 3; ++d) {
+    if (std::min(a[d], b[d]) < bounds_.min[d] + kInside ||
+        std::max(a[d], b[d]) > bounds_.max[d] - kInside) {
+      return false;
+    }
+  }
+  // The trace fails where distance() = voxel distance - sqrt(3) res < radius; the 1e-9 keeps
+  // that subtraction's rounding on the safe side.
+  const double need = radius + std::sqrt(3.0) * resolution_ + 1e-9;
+  // Voxel coordinates exactly as cellOf() computes them (u >= 0 inside the bounds, so int()
+  // is floor()).
+  double ua[3], ub[3];
+  for (int d = 0; d < 3; ++d) {
+    ua[d] = (a[d] - origin_[d]) / resolution_;
+    ub[d] = (b[d] - origin_[d]) / resolution_;
+  }
+  const int n[3] = {nx_, ny_, nz_};
+  // A sample of the trace lies within ~1e-12 voxels of the segment; where the segment comes
+  // within kNear of a voxel face other than the one it crosses (an edge or a corner), the
+  // sample could land in a voxel the traversal skips: answer "unknown" there (rare).
+  constexpr double kNear = 1e-6;
+  auto nearFace = [&](double u) { return u - std::floor(u) < kNear || std::ceil(u) - u < kNear; };
+  int c[3], last[3], step[3];
+  double t_max[3], t_delta[3];
+  for (int d = 0; d < 3; ++d) {
+    if (nearFace(ua[d]) || nearFace(ub[d])) return false;
+    c[d] = std::min(n[d] - 1, int(ua[d]));
+    last[d] = std::min(n[d] - 1, int(ub[d]));
+    const double dir = ub[d] - ua[d];
+    if (dir > 0.0) {
+      step[d] = 1;
+      t_delta[d] = 1.0 / dir;
+      t_max[d] = (std::floor(ua[d]) + 1.0 - ua[d]) * t_delta[d];
+    } else if (dir < 0.0) {
+      step[d] = -1;
+      t_delta[d] = -1.0 / dir;
+      t_max[d] = (ua[d] - std::floor(ua[d])) * t_delta[d];
+    } else {
+      step[d] = 0;
+      t_delta[d] = t_max[d] = std::numeric_limits<double>::infinity();
+    }
+  }
+  // Amanatides-Woo over voxels: every voxel the segment crosses must clear `need`.
+  for (int guard = nx_ + ny_ + nz_ + 3; guard > 0; --guard) {
+    if (dist_[index(c[0], c[1], c[2])] < need) return false;
+    if (c[0] == last[0] && c[1] == last[1] && c[2] == last[2]) return true;
+    const int ax =
+        t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    const double t = t_max[ax];
+    if (t > 1.0) return false;  // rounding: the end voxel was not reached
+    for (int d = 0; d < 3; ++d) {
+      if (d != ax && t_max[d] - t < kNear * t_delta[d]) return false;  // an edge or a corner
+    }
+    c[ax] += step[ax];
+    if (c[ax] < 0 || c[ax] >= n[ax]) return false;
+    t_max[ax] += t_delta[ax];
+  }
+  return false;
+}
+
 bool DistanceField::segmentClear(const core::Vec3& a, const core::Vec3& b, double radius) const {
-  if (blocksClear(a, b, radius)) return true;
+  return blocksClear(a, b, radius) || voxelsClear(a, b, radius) || traceClear(a, b, radius);
+}
+
+bool DistanceField::traceClear(const core::Vec3& a, const core::Vec3& b, double radius) const {
   const core::Vec3 ab = b - a;
   const double len = ab.norm();
   const core::Vec3 dir = len > 0.0 ? core::Vec3(ab / len) : core::Vec3::Zero();

@@ -48,6 +48,17 @@ class DistanceField {
   /// segments that pass near obstacles are traced (about one field read per step, and steps
   /// shrink to res/4 where the clearance is close to `radius`).
   bool segmentClear(const core::Vec3& a, const core::Vec3& b, double radius) const;
+  /// Sufficient condition for segmentClear() at voxel precision: every voxel the segment
+  /// crosses (exact voxel traversal) has distance at least radius + sqrt(3) res, so every
+  /// point the trace samples passes. False means "unknown": also where the segment passes
+  /// within 1e-6 voxels of a voxel edge or corner, or within 1 µm of the bounds, where a
+  /// rounded sample could fall outside the traversed voxels. Cost: one read per voxel
+  /// crossed, independent of each other (no dependency chain as in the trace, whose every
+  /// step waits for the previous read), so near obstacles it is several times cheaper.
+  bool voxelsClear(const core::Vec3& a, const core::Vec3& b, double radius) const;
+  /// The sphere trace of segmentClear() alone. segmentClear = blocksClear || voxelsClear ||
+  /// traceClear, and each certificate implies the trace passes, so all give the same answer.
+  bool traceClear(const core::Vec3& a, const core::Vec3& b, double radius) const;
   /// Sufficient condition for segmentClear(): every 4×4×4-voxel block the segment crosses
   /// (exact block traversal) has all its voxel distances at least radius + sqrt(3) res, so
   /// distance() is at least `radius` at every point of the segment. False means "unknown".

@@ -70,7 +70,6 @@ struct FlightEnd {
   float clearance = 0;      // DistanceField::distance at `point`
   bool in_bounds = false;   // `point` inside the distance field's bounds
   double up = 0, down = 0;  // C_f of the vertical leg node -> point and point -> node
-  core::Aabb box{core::Vec3::Ones(), core::Vec3::Zero()};  // ClearBoxes::around(point); empty
 };
 
 // Slack of the clearance certificates: the UAS radius, the field's sqrt(3) res under-report,
@@ -79,20 +78,41 @@ double certificateSlack(const MmPrmContext& ctx) {
   return ctx.air->radius() + std::sqrt(3.0) * ctx.air->field().resolution() + 1e-4;
 }
 
-FlightEnd flightEnd(const MmPrmContext& ctx, const mapping::ClearBoxes& boxes, double radius,
-                    const RoadmapNode& n) {
+FlightEnd flightEnd(const MmPrmContext& ctx, const RoadmapNode& n) {
   FlightEnd f;
   f.point = airPoint(ctx, n);
   f.clearance = static_cast<float>(ctx.air->field().distance(f.point));
   f.in_bounds = ctx.air->field().bounds().contains(f.point);
   f.up = ctx.energy->flyingEdgeCost(n.position, f.point);
   f.down = ctx.energy->flyingEdgeCost(f.point, n.position);
-  // Its ball alone covers every pair within R: no box needed.
-  if (f.in_bounds && f.clearance - certificateSlack(ctx) < radius) {
-    f.box = boxes.around(f.point, radius);
-  }
   return f;
 }
+
+// ClearBoxes::around(flight end, R) of the nodes, computed when a pair first needs one (a
+// node in open space never does). One cache per thread: no sharing, no locks.
+class BoxCache {
+ public:
+  BoxCache(const MmPrmContext& ctx, const std::vector<FlightEnd>& ends, double reach)
+      : boxes_(&ctx.air->clearBoxes()),
+        ends_(&ends),
+        reach_(reach),
+        box_(ends.size()),
+        known_(ends.size(), 0) {}
+  const core::Aabb& operator()(std::uint32_t i) {
+    if (!known_[i]) {
+      box_[i] = boxes_->around((*ends_)[i].point, reach_);
+      known_[i] = 1;
+    }
+    return box_[i];
+  }
+
+ private:
+  const mapping::ClearBoxes* boxes_;
+  const std::vector<FlightEnd>* ends_;
+  double reach_;
+  std::vector<core::Aabb> box_;
+  std::vector<std::uint8_t> known_;
+};
 
 // The parameter s in [0, 1] up to which segment a -> b stays inside `box` (0 unless a is in it).
 double insideUpTo(const core::Aabb& box, const core::Vec3& a, const core::Vec3& b) {
@@ -114,23 +134,26 @@ double insideUpTo(const core::Aabb& box, const core::Vec3& a, const core::Vec3& 
 // of the segment from its end; when the intervals from the two ends meet, every point
 // segmentClear could sample passes. Same answers as the trace (the OMPL benchmark checks the
 // edge sets are identical); in open space the balls decide, along walls the boxes.
-bool flightClear(const MmPrmContext& ctx, double slack, const FlightEnd& ea, const FlightEnd& eb,
-                 double len) {
+bool flightClear(const MmPrmContext& ctx, double slack, BoxCache& boxes, std::uint32_t i,
+                 std::uint32_t j, const FlightEnd& ea, const FlightEnd& eb, double len) {
   if (ea.in_bounds && eb.in_bounds) {
     double from_a = ea.clearance - slack, from_b = eb.clearance - slack;  // metres certified
     if (from_a + from_b >= len) return true;
     if (len > 0.0) {
-      from_a = std::max(from_a, len * insideUpTo(ea.box, ea.point, eb.point));
-      from_b = std::max(from_b, len * insideUpTo(eb.box, eb.point, ea.point));
+      if (from_a < len) from_a = std::max(from_a, len * insideUpTo(boxes(i), ea.point, eb.point));
+      if (from_a + from_b < len) {
+        from_b = std::max(from_b, len * insideUpTo(boxes(j), eb.point, ea.point));
+      }
       if (from_a + from_b >= len) return true;
     }
   }
-  return ctx.air->motionValid(ea.point, eb.point);
+  // The boxes contain the field's clear blocks along the segment: its block test would fail.
+  return ctx.air->motionValidNearObstacles(ea.point, eb.point);
 }
 
 // Both directions' costs of the pair; false when neither mode is valid. The flight costs are
 // flightEnergy()'s sums in the same order, so they equal flightCost() bit for bit.
-bool pairCosts(const MmPrmContext& ctx, double slack, const Roadmap& r,
+bool pairCosts(const MmPrmContext& ctx, double slack, BoxCache& boxes, const Roadmap& r,
                const std::vector<FlightEnd>& ends, std::uint32_t i, std::uint32_t j,
                PairCosts& out) {
   const RoadmapNode& a = r.nodes[i];
@@ -148,7 +171,7 @@ bool pairCosts(const MmPrmContext& ctx, double slack, const Roadmap& r,
   if (can_fly) {
     const FlightEnd &ea = ends[i], &eb = ends[j];
     const double len = (eb.point - ea.point).norm();
-    if (flightClear(ctx, slack, ea, eb, len)) {
+    if (flightClear(ctx, slack, boxes, i, j, ea, eb, len)) {
       const auto [ab, ba] = ctx.energy->flyingEdgeCostsBothWays(ea.point, eb.point, len);
       out.air_ij = static_cast<float>(ea.up + ab + eb.down);
       out.air_ji = static_cast<float>(eb.up + ba + ea.down);
@@ -199,10 +222,9 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
   KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree.buildIndex();
   const double r2 = roadmap.radius * roadmap.radius;
-  const mapping::ClearBoxes boxes(ctx.air->field(), ctx.air->radius());
   std::vector<FlightEnd> ends(n);
   for (std::size_t i = 0; i < n; ++i)
-    ends[i] = flightEnd(ctx, boxes, roadmap.radius, roadmap.nodes[i]);
+    ends[i] = flightEnd(ctx, roadmap.nodes[i]);
   // 1. Every new pair once, owned by its new node i: with an old node, or with a later new node.
   //    The pairs of node i are contiguous in its thread's list: [span[i].first, span[i].second).
   threads = std::max(1, threads);
@@ -221,6 +243,7 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
     // The group's candidates, structure of arrays, and one member's selection.
     std::vector<double> cx, cy, cz;
     std::vector<std::uint32_t> cj, pick;
+    BoxCache boxes(ctx, ends, roadmap.radius);
     nanoflann::SearchParams sp;
     sp.sorted = false;
     auto& out = pairs[static_cast<std::size_t>(t)];
@@ -276,7 +299,8 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
         ++owned;
         PairCosts c;
         for (std::size_t s = 0; s < k; ++s) {
-          if (pairCosts(ctx, slack, roadmap, ends, static_cast<std::uint32_t>(i), cj[pick[s]], c)) {
+          if (pairCosts(ctx, slack, boxes, roadmap, ends, static_cast<std::uint32_t>(i),
+                        cj[pick[s]], c)) {
             out.push_back(c);
           }
         }

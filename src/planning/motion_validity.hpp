@@ -40,6 +40,8 @@ class GroundMotionValidator {
 
 class AirMotionValidator {
  public:
+  /// Also builds the field's ClearBoxes for the UAS radius (a summed-volume table over the
+  /// block grid: ~1 ms for a 20 x 16 x 5 m field at 5 cm).
   AirMotionValidator(const mapping::DistanceField& field, double radius);
   bool stateValid(const core::Vec3& p) const { return field_->distance(p) >= radius_; }
   /// Symmetric: sphere tracing samples depend on the direction, so both directions trace the
@@ -48,12 +50,22 @@ class AirMotionValidator {
     const bool swap = std::lexicographical_compare(b.data(), b.data() + 3, a.data(), a.data() + 3);
     return swap ? field_->segmentClear(b, a, radius_) : field_->segmentClear(a, b, radius_);
   }
+  /// motionValid() without its block certificate, for callers whose own certificates (e.g.
+  /// clearBoxes()) already failed on the segment: the same answer, one traversal fewer.
+  bool motionValidNearObstacles(const core::Vec3& a, const core::Vec3& b) const {
+    const bool swap = std::lexicographical_compare(b.data(), b.data() + 3, a.data(), a.data() + 3);
+    const core::Vec3 &p = swap ? b : a, &q = swap ? a : b;
+    return field_->voxelsClear(p, q, radius_) || field_->traceClear(p, q, radius_);
+  }
   double radius() const { return radius_; }
   const mapping::DistanceField& field() const { return *field_; }
+  /// Boxes in which the UAS sphere is clear (a certificate for motionValid()).
+  const mapping::ClearBoxes& clearBoxes() const { return boxes_; }
 
  private:
   const mapping::DistanceField* field_;
   double radius_;
+  mapping::ClearBoxes boxes_;
 };
 
 }  // namespace morphnav::planning
