@@ -1,6 +1,6 @@
 find_package(octomap REQUIRED)
 morphnav_add_library(mapping
-  SOURCES costmap_2d.cpp occupancy_map.cpp costmap_builder.cpp drivable_surfaces.cpp distance_field.cpp point_cloud_io.cpp point_cloud_write.cpp
+  SOURCES costmap_2d.cpp occupancy_map.cpp costmap_builder.cpp drivable_surfaces.cpp distance_field.cpp sphere_clearance.cpp point_cloud_io.cpp point_cloud_write.cpp
     scenario_maps.cpp
   DEPS morphnav::core morphnav::robot morphnav::world
   PRIVATE_DEPS ${OCTOMAP_LIBRARIES})

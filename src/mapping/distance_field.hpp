@@ -48,16 +48,9 @@ class DistanceField {
   /// segments that pass near obstacles are traced (about one field read per step, and steps
   /// shrink to res/4 where the clearance is close to `radius`).
   bool segmentClear(const core::Vec3& a, const core::Vec3& b, double radius) const;
-  /// Sufficient condition for segmentClear() at voxel precision: every voxel the segment
-  /// crosses (exact voxel traversal) has distance at least radius + sqrt(3) res, so every
-  /// point the trace samples passes. False means "unknown": also where the segment passes
-  /// within 1e-6 voxels of a voxel edge or corner, or within 1 µm of the bounds, where a
-  /// rounded sample could fall outside the traversed voxels. Cost: one read per voxel
-  /// crossed, independent of each other (no dependency chain as in the trace, whose every
-  /// step waits for the previous read), so near obstacles it is several times cheaper.
-  bool voxelsClear(const core::Vec3& a, const core::Vec3& b, double radius) const;
-  /// The sphere trace of segmentClear() alone. segmentClear = blocksClear || voxelsClear ||
-  /// traceClear, and each certificate implies the trace passes, so all give the same answer.
+  /// The sphere trace of segmentClear() alone. segmentClear = blocksClear || traceClear, and
+  /// blocksClear implies that the trace passes, so both give the same answer (as do the
+  /// certificates of SphereClearance).
   bool traceClear(const core::Vec3& a, const core::Vec3& b, double radius) const;
   /// Sufficient condition for segmentClear(): every 4×4×4-voxel block the segment crosses
   /// (exact block traversal) has all its voxel distances at least radius + sqrt(3) res, so
@@ -65,7 +58,7 @@ class DistanceField {
   bool blocksClear(const core::Vec3& a, const core::Vec3& b, double radius) const;
 
  private:
-  friend class ClearBoxes;
+  friend class SphereClearance;
   bool cellOf(const core::Vec3& p, int& i, int& j, int& k) const;
   std::size_t index(int i, int j, int k) const {
     return (static_cast<std::size_t>(k) * ny_ + j) * nx_ + i;
@@ -81,37 +74,6 @@ class DistanceField {
   static constexpr int kBlock = 4;
   int bx_ = 0, by_ = 0, bz_ = 0;
   std::vector<float> block_min_;
-};
-
-/// Axis-aligned boxes of free space for one sphere radius: unions of the field's 4×4×4-voxel
-/// blocks that pass the blocksClear() test, grown greedily face by face around a point (the
-/// box-inflation step of safe-flight-corridor planners, Liu et al. 2017, on the block grid).
-/// distance() >= radius at every point inside a box, so a segment with both ends inside is
-/// clear: segmentClear() returns true for it. A box certifies in a few comparisons what a
-/// segment test decides by traversal, and near a wall it stretches along the wall, where
-/// clearance balls around the ends stay small.
-/// Cost: one summed-volume table over the block grid (1/64 of the field, built in the
-/// constructor); a face step is then an O(1) emptiness test (8 table reads), so a box of
-/// reach R costs at most 6 R / block size steps.
-class ClearBoxes {
- public:
-  ClearBoxes(const DistanceField& field, double radius);
-  /// The box grown around p, no farther than `reach` from p's block on any side, clipped to
-  /// the field's bounds and shrunk by 1 µm so that rounding cannot move a point of a segment
-  /// inside it into a neighbouring block. Empty (min > max) when p's own block does not pass.
-  core::Aabb around(const core::Vec3& p, double reach) const;
-
- private:
-  // Blocked blocks in [0, i) x [0, j) x [0, k).
-  std::uint32_t count(int i0, int j0, int k0, int i1, int j1, int k1) const;
-  std::uint32_t sum(int i, int j, int k) const {
-    return sums_[(std::size_t(k) * (by_ + 1) + j) * (bx_ + 1) + i];
-  }
-
-  const DistanceField* field_;
-  int bx_ = 0, by_ = 0, bz_ = 0;
-  double block_size_ = 0.0;
-  std::vector<std::uint32_t> sums_;
 };
 
 }  // namespace morphnav::mapping

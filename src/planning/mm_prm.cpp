@@ -88,26 +88,26 @@ FlightEnd flightEnd(const MmPrmContext& ctx, const RoadmapNode& n) {
   return f;
 }
 
-// ClearBoxes::around(flight end, R) of the nodes, computed when a pair first needs one (a
+// SphereClearance::box(flight end, R) of the nodes, computed when a pair first needs one (a
 // node in open space never does). One cache per thread: no sharing, no locks.
 class BoxCache {
  public:
   BoxCache(const MmPrmContext& ctx, const std::vector<FlightEnd>& ends, double reach)
-      : boxes_(&ctx.air->clearBoxes()),
+      : clearance_(&ctx.air->clearance()),
         ends_(&ends),
         reach_(reach),
         box_(ends.size()),
         known_(ends.size(), 0) {}
   const core::Aabb& operator()(std::uint32_t i) {
     if (!known_[i]) {
-      box_[i] = boxes_->around((*ends_)[i].point, reach_);
+      box_[i] = clearance_->box((*ends_)[i].point, reach_);
       known_[i] = 1;
     }
     return box_[i];
   }
 
  private:
-  const mapping::ClearBoxes* boxes_;
+  const mapping::SphereClearance* clearance_;
   const std::vector<FlightEnd>* ends_;
   double reach_;
   std::vector<core::Aabb> box_;
@@ -130,7 +130,7 @@ double insideUpTo(const core::Aabb& box, const core::Vec3& a, const core::Vec3& 
 // when certificates at the two ends cover the whole segment: each end's clearance ball (between
 // two points inside the field, DistanceField::distance falls by at most their distance +
 // sqrt(3) res, so it stays >= the UAS radius within clearance - slack of the end) and each
-// end's ClearBoxes box (distance >= radius everywhere inside it). Each certifies an interval
+// end's SphereClearance box (distance >= radius everywhere inside it). Each certifies an interval
 // of the segment from its end; when the intervals from the two ends meet, every point
 // segmentClear could sample passes. Same answers as the trace (the OMPL benchmark checks the
 // edge sets are identical); in open space the balls decide, along walls the boxes.

@@ -35,6 +35,6 @@ double GroundMotionValidator::obstacleDistance(const core::Vec3& p) const {
 }
 
 AirMotionValidator::AirMotionValidator(const mapping::DistanceField& field, double radius)
-    : field_(&field), radius_(radius), boxes_(field, radius) {}
+    : field_(&field), radius_(radius), clearance_(field, radius) {}
 
 }  // namespace morphnav::planning

@@ -15,6 +15,7 @@
 #include "mapping/costmap_builder.hpp"
 #include "mapping/distance_field.hpp"
 #include "mapping/drivable_surfaces.hpp"
+#include "mapping/sphere_clearance.hpp"
 #include "planning/grid_astar.hpp"
 
 namespace morphnav::planning {
@@ -40,32 +41,35 @@ class GroundMotionValidator {
 
 class AirMotionValidator {
  public:
-  /// Also builds the field's ClearBoxes for the UAS radius (a summed-volume table over the
-  /// block grid: ~1 ms for a 20 x 16 x 5 m field at 5 cm).
+  /// Also builds the field's SphereClearance for the UAS radius (~1 ms).
   AirMotionValidator(const mapping::DistanceField& field, double radius);
   bool stateValid(const core::Vec3& p) const { return field_->distance(p) >= radius_; }
   /// Symmetric: sphere tracing samples depend on the direction, so both directions trace the
   /// segment from the same end (otherwise a->b and b->a could disagree near the threshold).
+  /// DistanceField::segmentClear, with the voxel certificate of clearance() tried before the
+  /// trace (the same answers).
   bool motionValid(const core::Vec3& a, const core::Vec3& b) const {
     const bool swap = std::lexicographical_compare(b.data(), b.data() + 3, a.data(), a.data() + 3);
-    return swap ? field_->segmentClear(b, a, radius_) : field_->segmentClear(a, b, radius_);
+    const core::Vec3 &p = swap ? b : a, &q = swap ? a : b;
+    return field_->blocksClear(p, q, radius_) || clearance_.voxelsClear(p, q) ||
+           field_->traceClear(p, q, radius_);
   }
   /// motionValid() without its block certificate, for callers whose own certificates (e.g.
-  /// clearBoxes()) already failed on the segment: the same answer, one traversal fewer.
+  /// clearance().box()) already failed on the segment: the same answer, one traversal fewer.
   bool motionValidNearObstacles(const core::Vec3& a, const core::Vec3& b) const {
     const bool swap = std::lexicographical_compare(b.data(), b.data() + 3, a.data(), a.data() + 3);
     const core::Vec3 &p = swap ? b : a, &q = swap ? a : b;
-    return field_->voxelsClear(p, q, radius_) || field_->traceClear(p, q, radius_);
+    return clearance_.voxelsClear(p, q) || field_->traceClear(p, q, radius_);
   }
   double radius() const { return radius_; }
   const mapping::DistanceField& field() const { return *field_; }
-  /// Boxes in which the UAS sphere is clear (a certificate for motionValid()).
-  const mapping::ClearBoxes& clearBoxes() const { return boxes_; }
+  /// Certificates for motionValid() at the UAS radius (clear voxels and boxes).
+  const mapping::SphereClearance& clearance() const { return clearance_; }
 
  private:
   const mapping::DistanceField* field_;
   double radius_;
-  mapping::ClearBoxes boxes_;
+  mapping::SphereClearance clearance_;
 };
 
 }  // namespace morphnav::planning

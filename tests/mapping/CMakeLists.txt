@@ -1,5 +1,6 @@
 morphnav_add_test(test_mapping
-  SOURCES test_costmap.cpp test_surfaces.cpp test_distance_field.cpp test_octomap_insert.cpp
+  SOURCES test_costmap.cpp test_surfaces.cpp test_distance_field.cpp test_sphere_clearance.cpp
+    test_octomap_insert.cpp
   DEPS morphnav::mapping)
 # Parsers run under ASan + UBSan too.
 morphnav_add_test(test_point_cloud_io

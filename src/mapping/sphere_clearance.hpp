@@ -1,0 +1,65 @@
+#pragma once
+// Certificates that a sphere of one fixed radius is clear, precomputed from a DistanceField:
+// which voxels clear it (a bitmap in 4×4×4 bricks, one 64-bit word per block of the field)
+// and which blocks do (a summed-volume table over the block grid). They say "clear" for a
+// segment or a box from a few cached reads where DistanceField::segmentClear traces through
+// the full field (a read per step, each waiting for the last); "false" means "unknown" and
+// the caller traces. Each "clear" implies the trace passes, so answers never change.
+//
+// Memory and build: bricks are 1/32 of the field's bytes (440 KB for cast_arena's 20 × 20 ×
+// 8 m at 5 cm, which stays in L2 where the 13 MB field does not); the table 1/16. Built in
+// one pass over the blocks, scanning voxels only in blocks near obstacles (~1 ms).
+
+#include <cstdint>
+#include <vector>
+
+#include "core/geometry.hpp"
+#include "mapping/distance_field.hpp"
+
+namespace morphnav::mapping {
+
+class SphereClearance {
+ public:
+  SphereClearance(const DistanceField& field, double radius);
+
+  double radius() const { return radius_; }
+
+  /// True when every voxel the segment a-b crosses (exact voxel traversal) has distance at
+  /// least radius + sqrt(3) res, so that every point DistanceField::traceClear(a, b, radius)
+  /// samples passes. Also "unknown" (false) where the segment passes within 1e-6 voxels of a
+  /// voxel edge or corner, or ends within 1 µm of the field's bounds: a rounded sample could
+  /// fall outside the traversed voxels there. Cost: one bit test per voxel crossed, in a
+  /// bitmap that stays cached (~4x cheaper than the trace near obstacles, measured in
+  /// `morphnav bench mmprm`).
+  bool voxelsClear(const core::Vec3& a, const core::Vec3& b) const;
+
+  /// An axis-aligned box around p made of whole blocks whose voxels all clear (as above),
+  /// grown greedily face by face (the box inflation of safe-flight-corridor planners, Liu et
+  /// al. 2017, on the block grid), no farther than `reach` from p's block on any side, clipped
+  /// to the field's bounds and shrunk by 1 µm. DistanceField::distance() >= radius everywhere
+  /// inside it, so a segment with both ends inside is clear. Empty (min > max) when p's own
+  /// block does not clear. Near a wall the box stretches along the wall, where balls of
+  /// clearance around points stay small. Cost: an O(1) emptiness test (8 table reads) per
+  /// face step, at most 6 reach / block size steps.
+  core::Aabb box(const core::Vec3& p, double reach) const;
+
+ private:
+  bool voxelClear(int i, int j, int k) const {
+    const std::uint64_t word = bricks_[(std::size_t(k >> 2) * by_ + (j >> 2)) * bx_ + (i >> 2)];
+    return (word >> ((i & 3) | (j & 3) << 2 | (k & 3) << 4)) & 1u;
+  }
+  // Blocks that do not clear in [i0, i1) x [j0, j1) x [k0, k1).
+  std::uint32_t blockedIn(int i0, int j0, int k0, int i1, int j1, int k1) const;
+  std::uint32_t sum(int i, int j, int k) const {
+    return sums_[(std::size_t(k) * (by_ + 1) + j) * (bx_ + 1) + i];
+  }
+
+  const DistanceField* field_;
+  double radius_;
+  int bx_ = 0, by_ = 0, bz_ = 0;
+  double block_size_ = 0.0;
+  std::vector<std::uint64_t> bricks_;
+  std::vector<std::uint32_t> sums_;
+};
+
+}  // namespace morphnav::mapping
