@@ -5,10 +5,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <map>
 #include <queue>
 #include <random>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "mmprm_fixture.hpp"
 
@@ -314,7 +320,8 @@ TEST(Roadmap, SaveLoadRoundTripAndCorruptFiles) {
 }
 
 // A roadmap file written by hand (tests/data/roadmaps/three_nodes.mnrm, the version-1 layout of
-// roadmap.hpp packed with Python's struct module), not by our writer: the reader's golden test.
+// roadmap.hpp packed with Python's struct module; tests/planning/roadmap_files.py reproduces
+// it), not by our writer: the reader's golden test.
 TEST(Roadmap, ReadsAHandWrittenVersion1File) {
   const auto r = planning::Roadmap::load(std::filesystem::path(MORPHNAV_SOURCE_DIR) /
                                          "tests/data/roadmaps/three_nodes.mnrm");
@@ -330,6 +337,265 @@ TEST(Roadmap, ReadsAHandWrittenVersion1File) {
   EXPECT_EQ(air.edges[air.offsets[1]].to, 0u);
   EXPECT_FLOAT_EQ(air.edges[air.offsets[1]].cost, 880.0f);  // 1 -> 0 costs less than 0 -> 1
   EXPECT_FLOAT_EQ(air.edges[air.offsets[0]].cost, 900.0f);
+}
+
+namespace {
+
+// The hand-made files of tests/data/roadmaps/ (written by tests/planning/roadmap_files.py with
+// Python's struct module, not by our writer; both hold the same three-node graph).
+std::filesystem::path roadmapData(const std::string& name) {
+  return std::filesystem::path(MORPHNAV_SOURCE_DIR) / "tests/data/roadmaps" / name;
+}
+
+std::string fileBytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Overwrites sizeof(T) bytes at `at` (little-endian, as the file).
+template <typename T>
+void patch(std::string& bytes, std::size_t at, T v) {
+  ASSERT_LE(at + sizeof(T), bytes.size());
+  std::memcpy(bytes.data() + at, &v, sizeof(T));
+}
+
+planning::Roadmap readBytes(const std::string& bytes) {
+  std::istringstream in(bytes);
+  return planning::Roadmap::read(in, bytes.size(), "bytes.mnrm");
+}
+
+// The message of the RoadmapFileError that reading `bytes` throws ("" when they are accepted;
+// any other exception escapes and fails the test).
+std::string rejection(const std::string& bytes) {
+  try {
+    readBytes(bytes);
+  } catch (const planning::RoadmapFileError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Byte offsets of the version-2 three-node file: 40-byte header (magic, u32 version, f64
+// radius, u64 nodes, u64 ground edges, u64 air edges), 3 node records of 30 bytes, then ground
+// offsets (4 x u32), ground edges (2 x 8), air offsets (4 x u32), air edges (6 x 8).
+constexpr std::size_t kV2Version = 4, kV2Radius = 8, kV2GroundCount = 24, kV2Nodes = 40,
+                      kV2GroundOffsets = kV2Nodes + 3 * 30, kV2GroundEdges = kV2GroundOffsets + 16,
+                      kV2AirOffsets = kV2GroundEdges + 2 * 8, kV2AirEdges = kV2AirOffsets + 16,
+                      kV2Size = kV2AirEdges + 6 * 8;
+
+std::vector<std::pair<std::uint32_t, float>> modeEdges(const planning::Roadmap::ModeAdjacency& m) {
+  std::vector<std::pair<std::uint32_t, float>> out;
+  for (const auto& e : m.edges)
+    out.emplace_back(e.to, e.cost);
+  return out;
+}
+
+}  // namespace
+
+TEST(Roadmap, ReadsAHandWrittenVersion2File) {
+  ASSERT_EQ(fileBytes(roadmapData("three_nodes_v2.mnrm")).size(), kV2Size);
+  const auto r = planning::Roadmap::load(roadmapData("three_nodes_v2.mnrm"));
+  ASSERT_EQ(r.size(), 3u);
+  EXPECT_DOUBLE_EQ(r.radius, 1.2);
+  const core::Vec3 positions[3] = {{0, 0, 0}, {1, 0, 0}, {0.5, 0, 1}};
+  const planning::NodeKind kinds[3] = {planning::NodeKind::kGround, planning::NodeKind::kGround,
+                                       planning::NodeKind::kAir};
+  const int surfaces[3] = {0, 0, -1};
+  const bool landings[3] = {true, true, false};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(r.nodes[i].position, positions[i]) << i;
+    EXPECT_EQ(r.nodes[i].kind, kinds[i]) << i;
+    EXPECT_EQ(r.nodes[i].surface, surfaces[i]) << i;
+    EXPECT_EQ(r.nodes[i].landing, landings[i]) << i;
+  }
+  EXPECT_EQ(r.countEdges(true), 1u);   // 0 <-> 1 drives
+  EXPECT_EQ(r.countEdges(false), 3u);  // every pair flies
+  const auto &ground = r.adjacency(false), &air = r.adjacency(true);
+  EXPECT_EQ(ground.offsets, (std::vector<std::uint32_t>{0, 1, 2, 2}));
+  using Edges = std::vector<std::pair<std::uint32_t, float>>;
+  EXPECT_EQ(modeEdges(ground), (Edges{{1, 20.0f}, {0, 20.0f}}));
+  EXPECT_EQ(air.offsets, (std::vector<std::uint32_t>{0, 2, 4, 6}));
+  EXPECT_EQ(
+      modeEdges(air),
+      (Edges{{1, 900.0f}, {2, 1300.0f}, {0, 880.0f}, {2, 1250.0f}, {0, 1100.0f}, {1, 1120.0f}}));
+  EXPECT_EQ(ground.degree(2), 0u);  // the air node drives nowhere
+  EXPECT_EQ(air.degree(1), 2u);
+  EXPECT_EQ(air.begin(1)->to, 0u);
+  EXPECT_FLOAT_EQ(air.begin(1)->cost, 880.0f);  // 1 -> 0 costs less than 0 -> 1
+  // Both modes merged by target.
+  const auto e0 = r.edgesOf(0), e2 = r.edgesOf(2);
+  ASSERT_EQ(e0.size(), 2u);
+  EXPECT_EQ(e0[0].to, 1u);
+  EXPECT_EQ(e0[0].ground_cost, 20.0f);
+  EXPECT_EQ(e0[0].air_cost, 900.0f);
+  EXPECT_EQ(e0[1].to, 2u);
+  EXPECT_EQ(e0[1].ground_cost, planning::kNoEdge);
+  EXPECT_EQ(e0[1].air_cost, 1300.0f);
+  ASSERT_EQ(e2.size(), 2u);
+  EXPECT_EQ(e2[0].to, 0u);
+  EXPECT_EQ(e2[0].ground_cost, planning::kNoEdge);
+  EXPECT_EQ(e2[0].air_cost, 1100.0f);
+  EXPECT_EQ(e2[1].to, 1u);
+  EXPECT_EQ(e2[1].air_cost, 1120.0f);
+}
+
+// The version-1 file (one combined edge list) and the version-2 file (one CSR per mode) of the
+// same graph load to the same roadmap.
+TEST(Roadmap, Version1And2FilesOfOneGraphLoadAlike) {
+  const auto v1 = planning::Roadmap::load(roadmapData("three_nodes.mnrm"));
+  const auto v2 = planning::Roadmap::load(roadmapData("three_nodes_v2.mnrm"));
+  EXPECT_EQ(v1.radius, v2.radius);
+  ASSERT_EQ(v1.size(), v2.size());
+  for (std::size_t i = 0; i < v1.size(); ++i) {
+    EXPECT_EQ(v1.nodes[i].position, v2.nodes[i].position) << i;
+    EXPECT_EQ(v1.nodes[i].kind, v2.nodes[i].kind) << i;
+    EXPECT_EQ(v1.nodes[i].surface, v2.nodes[i].surface) << i;
+    EXPECT_EQ(v1.nodes[i].landing, v2.nodes[i].landing) << i;
+  }
+  for (bool air : {false, true}) {
+    EXPECT_EQ(v1.adjacency(air).offsets, v2.adjacency(air).offsets) << air;
+    EXPECT_EQ(modeEdges(v1.adjacency(air)), modeEdges(v2.adjacency(air))) << air;
+    EXPECT_EQ(v1.countEdges(!air), v2.countEdges(!air));
+  }
+}
+
+// Our writer produces exactly the hand-made bytes, from either file's roadmap.
+TEST(Roadmap, WriterReproducesTheHandWrittenVersion2File) {
+  const std::string expected = fileBytes(roadmapData("three_nodes_v2.mnrm"));
+  const auto dir = std::filesystem::temp_directory_path() / "morphnav_roadmap_v2_test";
+  std::filesystem::create_directories(dir);
+  for (const char* name : {"three_nodes_v2.mnrm", "three_nodes.mnrm"}) {
+    planning::Roadmap::load(roadmapData(name)).save(dir / "out.mnrm");
+    EXPECT_EQ(fileBytes(dir / "out.mnrm"), expected) << "saved from " << name;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// Every corruption of the version-2 file is refused with a RoadmapFileError that names the
+// source and the reason.
+TEST(Roadmap, RejectsCorruptVersion2Files) {
+  const std::string good = fileBytes(roadmapData("three_nodes_v2.mnrm"));
+  ASSERT_EQ(rejection(good), "");
+  struct Case {
+    const char* what;
+    std::string bytes;
+    const char* reason;
+  };
+  std::vector<Case> cases;
+  auto mutated = [&](const char* what, const char* reason, auto change) {
+    std::string b = good;
+    change(b);
+    cases.push_back({what, std::move(b), reason});
+  };
+  const char* kSize = "counts do not match the file size";
+  const char* kOffsets = "corrupt adjacency offsets";
+  mutated("one byte short", kSize, [](std::string& b) { b.pop_back(); });
+  mutated("one byte more", kSize, [](std::string& b) { b.push_back('\0'); });
+  mutated("one air edge short", kSize, [](std::string& b) { b.resize(b.size() - 8); });
+  mutated("ground edge count + 1", kSize,
+          [](std::string& b) { patch<std::uint64_t>(b, kV2GroundCount, 3); });
+  mutated("cut in the header", "truncated file", [](std::string& b) { b.resize(30); });
+  mutated("NaN radius", "corrupt header",
+          [](std::string& b) { patch(b, kV2Radius, std::numeric_limits<double>::quiet_NaN()); });
+  mutated("version 3", "unsupported roadmap version 3",
+          [](std::string& b) { patch<std::uint32_t>(b, kV2Version, 3); });
+  mutated("version 0", "unsupported roadmap version 0",
+          [](std::string& b) { patch<std::uint32_t>(b, kV2Version, 0); });
+  mutated("node kind 2", "corrupt node record",
+          [](std::string& b) { patch<std::uint8_t>(b, kV2Nodes + 30 + 24, 2); });
+  // Ground offsets 0 1 2 2 -> 0 2 1 2 (the last one still matches the edge count).
+  mutated("ground offsets not monotone", kOffsets, [](std::string& b) {
+    patch<std::uint32_t>(b, kV2GroundOffsets + 4, 2);
+    patch<std::uint32_t>(b, kV2GroundOffsets + 8, 1);
+  });
+  mutated("ground offsets not starting at 0", kOffsets,
+          [](std::string& b) { patch<std::uint32_t>(b, kV2GroundOffsets, 1); });
+  // Air offsets 0 2 4 6 with 6 edges -> last 5, or 7.
+  mutated("air offsets end before the edges", kOffsets,
+          [](std::string& b) { patch<std::uint32_t>(b, kV2AirOffsets + 12, 5); });
+  mutated("air offsets end past the edges", kOffsets,
+          [](std::string& b) { patch<std::uint32_t>(b, kV2AirOffsets + 12, 7); });
+  mutated("air offsets not monotone", kOffsets,
+          [](std::string& b) { patch<std::uint32_t>(b, kV2AirOffsets + 4, 5); });
+  mutated("air edge to node 3 of 3", "corrupt air edge record",
+          [](std::string& b) { patch<std::uint32_t>(b, kV2AirEdges + 8 * 5, 3); });
+  mutated("ground edge to node 2^32 - 1", "corrupt ground edge record",
+          [](std::string& b) { patch<std::uint32_t>(b, kV2GroundEdges + 8, 0xffffffffu); });
+  const std::pair<const char*, float> bad_costs[] = {
+      {"NaN", std::numeric_limits<float>::quiet_NaN()},
+      {"+inf", std::numeric_limits<float>::infinity()},
+      {"-inf", -std::numeric_limits<float>::infinity()},
+      {"negative", -1.0f}};
+  for (const auto& [label, cost] : bad_costs) {
+    const float c = cost;
+    mutated(label, "corrupt air edge record",
+            [c](std::string& b) { patch(b, kV2AirEdges + 8 * 2 + 4, c); });
+    mutated(label, "corrupt ground edge record",
+            [c](std::string& b) { patch(b, kV2GroundEdges + 4, c); });
+  }
+  for (const Case& c : cases) {
+    const std::string message = rejection(c.bytes);
+    EXPECT_NE(message.find(c.reason), std::string::npos)
+        << c.what << ": \"" << message << "\", expected \"" << c.reason << "\"";
+    EXPECT_EQ(message.rfind("bytes.mnrm: ", 0), 0u) << c.what << ": " << message;
+  }
+  // The same through load(), which names the file.
+  const auto dir = std::filesystem::temp_directory_path() / "morphnav_roadmap_v2_corrupt";
+  std::filesystem::create_directories(dir);
+  std::string v3 = good;
+  patch<std::uint32_t>(v3, kV2Version, 3);
+  std::ofstream(dir / "v3.mnrm", std::ios::binary) << v3;
+  try {
+    planning::Roadmap::load(dir / "v3.mnrm");
+    ADD_FAILURE() << "version 3 accepted";
+  } catch (const planning::RoadmapFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("v3.mnrm: unsupported roadmap version 3"),
+              std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// edgesOf() against an independent merge of the two modes' CSR rows: one entry per target,
+// sorted by target, kNoEdge for the mode a pair is invalid in.
+TEST(Roadmap, EdgesOfMergesBothModes) {
+  const auto w = testutil::MmPrmWorld::builtin("cast_arena");
+  planning::MmPrmParams p;
+  p.ground_nodes = 150;
+  p.air_nodes = 150;
+  const auto r = planning::buildMmPrm(w->ctx, p);
+  std::size_t both = 0, ground_only = 0, air_only = 0;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    std::map<std::uint32_t, std::pair<float, float>> merged;
+    for (bool air : {false, true}) {
+      const auto& m = r.adjacency(air);
+      for (const auto* e = m.begin(i); e != m.end(i); ++e) {
+        auto [it, fresh] = merged.try_emplace(e->to, planning::kNoEdge, planning::kNoEdge);
+        float& slot = air ? it->second.second : it->second.first;
+        ASSERT_EQ(slot, planning::kNoEdge)
+            << "node " << i << ": target " << e->to << " twice in one mode";
+        slot = e->cost;
+        (void)fresh;
+      }
+    }
+    const auto got = r.edgesOf(i);
+    ASSERT_EQ(got.size(), merged.size()) << "node " << i;
+    std::size_t k = 0;
+    for (const auto& [to, costs] : merged) {
+      EXPECT_EQ(got[k].to, to) << "node " << i << " entry " << k;
+      EXPECT_EQ(got[k].ground_cost, costs.first) << "node " << i << " -> " << to;
+      EXPECT_EQ(got[k].air_cost, costs.second) << "node " << i << " -> " << to;
+      const bool g = std::isfinite(costs.first), a = std::isfinite(costs.second);
+      both += g && a;
+      ground_only += g && !a;
+      air_only += a && !g;
+      ++k;
+    }
+  }
+  // The sample has pairs of all three kinds.
+  EXPECT_GT(both, 50u);
+  EXPECT_GT(ground_only, 50u);
+  EXPECT_GT(air_only, 50u);
 }
 
 TEST(Roadmap, DeterministicForASeed) {
