@@ -36,11 +36,11 @@ class SphereClearance {
   /// An axis-aligned box around p made of whole blocks whose voxels all clear (as above),
   /// grown greedily face by face (the box inflation of safe-flight-corridor planners, Liu et
   /// al. 2017, on the block grid), up to the blocks that contain p ± `reach` (so at most
-  /// reach + one block from p), clipped to the field's bounds and shrunk by 1 µm. DistanceField::distance() >= radius everywhere
-  /// inside it, so a segment with both ends inside is clear. Empty (min > max) when p's own
-  /// block does not clear. Near a wall the box stretches along the wall, where balls of
-  /// clearance around points stay small. Cost: an O(1) emptiness test (8 table reads) per
-  /// face step, at most 6 reach / block size steps.
+  /// reach + one block from p), clipped to the field's bounds and shrunk by 1 µm.
+  /// DistanceField::distance() >= radius everywhere inside it, so a segment with both ends inside
+  /// is clear. Empty (min > max) when p's own block does not clear. Near a wall the box stretches
+  /// along the wall, where balls of clearance around points stay small. Cost: an O(1) emptiness
+  /// test (8 table reads) per face step, at most 6 reach / block size steps.
   core::Aabb box(const core::Vec3& p, double reach) const;
 
  private:

@@ -136,19 +136,23 @@ double insideUpTo(const core::Aabb& box, const core::Vec3& a, const core::Vec3& 
 // edge sets are identical); in open space the balls decide, along walls the boxes.
 bool flightClear(const MmPrmContext& ctx, double slack, BoxCache& boxes, std::uint32_t i,
                  std::uint32_t j, const FlightEnd& ea, const FlightEnd& eb, double len) {
-  if (ea.in_bounds && eb.in_bounds) {
+  if (ea.in_bounds && eb.in_bounds && len > 0.0) {
     double from_a = ea.clearance - slack, from_b = eb.clearance - slack;  // metres certified
     if (from_a + from_b >= len) return true;
-    if (len > 0.0) {
-      if (from_a < len) from_a = std::max(from_a, len * insideUpTo(boxes(i), ea.point, eb.point));
-      if (from_a + from_b < len) {
-        from_b = std::max(from_b, len * insideUpTo(boxes(j), eb.point, ea.point));
-      }
-      if (from_a + from_b >= len) return true;
+    if (from_a < len) from_a = std::max(from_a, len * insideUpTo(boxes(i), ea.point, eb.point));
+    if (from_a + from_b < len) {
+      from_b = std::max(from_b, len * insideUpTo(boxes(j), eb.point, ea.point));
     }
+    if (from_a + from_b >= len) return true;
+    // The voxels of the part neither end certifies (overlapping both parts by 1 µm).
+    const double s0 = std::clamp((from_a - 1e-6) / len, 0.0, 1.0);
+    const double s1 = std::clamp(1.0 - (from_b - 1e-6) / len, 0.0, 1.0);
+    const core::Vec3 d = eb.point - ea.point;
+    if (ctx.air->clearance().voxelsClear(ea.point + s0 * d, ea.point + s1 * d)) return true;
   }
-  // The boxes contain the field's clear blocks along the segment: its block test would fail.
-  return ctx.air->motionValidNearObstacles(ea.point, eb.point);
+  // The boxes hold the field's clear blocks along the segment (its block test would fail),
+  // and the voxels were just tested.
+  return ctx.air->motionValidTraced(ea.point, eb.point);
 }
 
 // Both directions' costs of the pair; false when neither mode is valid. The flight costs are

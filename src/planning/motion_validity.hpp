@@ -54,12 +54,11 @@ class AirMotionValidator {
     return field_->blocksClear(p, q, radius_) || clearance_.voxelsClear(p, q) ||
            field_->traceClear(p, q, radius_);
   }
-  /// motionValid() without its block certificate, for callers whose own certificates (e.g.
-  /// clearance().box()) already failed on the segment: the same answer, one traversal fewer.
-  bool motionValidNearObstacles(const core::Vec3& a, const core::Vec3& b) const {
+  /// motionValid() by the sphere trace alone, for callers whose own certificates (e.g. those
+  /// of clearance()) already failed on the segment: the same answer, no repeated traversals.
+  bool motionValidTraced(const core::Vec3& a, const core::Vec3& b) const {
     const bool swap = std::lexicographical_compare(b.data(), b.data() + 3, a.data(), a.data() + 3);
-    const core::Vec3 &p = swap ? b : a, &q = swap ? a : b;
-    return clearance_.voxelsClear(p, q) || field_->traceClear(p, q, radius_);
+    return swap ? field_->traceClear(b, a, radius_) : field_->traceClear(a, b, radius_);
   }
   double radius() const { return radius_; }
   const mapping::DistanceField& field() const { return *field_; }
