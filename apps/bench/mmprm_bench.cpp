@@ -164,7 +164,8 @@ BenchResult buildVsOmpl(const World& w, int n) {
   params.threads = 1;  // OMPL's PRM connects on the calling thread too
   const planning::MultiModalPlanner mm(w.scenario, w.maps, params);
   const auto& ctx = mm.context();
-  const int repeats = n >= 20000 ? 1 : 3;
+  // Best of several builds for both (the first one also pays for cold caches and page faults).
+  const int repeats = n >= 20000 ? 1 : n > 1000 ? 5 : 15;
   planning::Roadmap full;
   const double with_sampling = timeMs([&] { full = planning::buildMmPrm(ctx, params); }, repeats);
   planning::Roadmap ours;

@@ -234,13 +234,36 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
   threads = std::max(1, threads);
   std::vector<core::LargeVector<PairCosts>> pairs(static_cast<std::size_t>(threads));
   std::vector<std::pair<std::uint32_t, std::uint32_t>> span(n, {0, 0});
-  // Neighbours come group by group: kGroup consecutive new nodes (spatially compact after the
-  // Z-order sort) share one k-d query of radius R + their spread around the centroid, and each
-  // member then filters the shared candidates by its own distance. One tree descent per group
-  // instead of per node (at 5k nodes the per-node queries were a quarter of the build); the
-  // pair set is the same as per-node queries: |q - c| <= |q - p| + |p - c| < R + spread.
-  constexpr std::size_t kGroup = 8;
-  const std::size_t groups = (n - first_new + kGroup - 1) / kGroup;
+  // Neighbours come group by group: up to kGroup consecutive new nodes (spatially compact
+  // after the Z-order sort) share one k-d query of radius R + their spread around the
+  // centroid, and each member then filters the shared candidates by its own distance. One
+  // tree descent per group instead of per node (at 5k nodes the per-node queries were a
+  // quarter of the build); the pair set is the same as per-node queries:
+  // |q - c| <= |q - p| + |p - c| < R + spread. A group closes before its bounding box grows
+  // past 2 R across (the Z-order curve jumps now and then), so that no member scans a
+  // candidate ball much wider than its own. Group size and spread measured on cast_arena and
+  // warehouse at 1k and 5k nodes: 32 and 2 R were as fast as any setting tried.
+  constexpr std::size_t kGroup = 32;
+  std::vector<std::uint32_t> group_start;  // first node of each group, then n
+  for (std::size_t i = first_new; i < n;) {
+    group_start.push_back(static_cast<std::uint32_t>(i));
+    core::Aabb box{roadmap.nodes[i].position, roadmap.nodes[i].position};
+    std::size_t e = i + 1;
+    for (; e < n && e - i < kGroup; ++e) {
+      const core::Vec3& q = roadmap.nodes[e].position;
+      const core::Aabb grown{box.min.cwiseMin(q), box.max.cwiseMax(q)};
+      if (grown.size().norm() > 2.0 * roadmap.radius) break;
+      box = grown;
+    }
+    i = e;
+  }
+  const std::size_t groups = group_start.size();
+  group_start.push_back(static_cast<std::uint32_t>(n));
+  std::vector<std::uint32_t> owner(n, 0);  // thread that holds node i's pairs
+  for (std::size_t g = 0; g < groups; ++g) {
+    for (std::size_t i = group_start[g]; i < group_start[g + 1]; ++i)
+      owner[i] = static_cast<std::uint32_t>(g % static_cast<std::size_t>(threads));
+  }
   const double slack = certificateSlack(ctx);
   auto work = [&](int t) {
     std::vector<std::pair<std::uint32_t, double>> found;
@@ -254,7 +277,7 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
     std::size_t owned = 0;  // nodes whose pairs are in `out`
     for (std::size_t g = static_cast<std::size_t>(t); g < groups;
          g += static_cast<std::size_t>(threads)) {
-      const std::size_t lo = first_new + g * kGroup, hi = std::min(n, lo + kGroup);
+      const std::size_t lo = group_start[g], hi = group_start[g + 1];
       core::Vec3 centre = core::Vec3::Zero();
       for (std::size_t i = lo; i < hi; ++i)
         centre += roadmap.nodes[i].position;
@@ -323,7 +346,7 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
   //    pairs in owner order, so the adjacency does not depend on the thread count. A pair's
   //    two directions are valid together (both motions are symmetric), so one test per mode.
   auto pairsOf = [&](std::size_t i) {
-    const auto& v = pairs[(i - first_new) / kGroup % static_cast<std::size_t>(threads)];
+    const auto& v = pairs[owner[i]];
     return std::pair{v.data() + span[i].first, v.data() + span[i].second};
   };
   Roadmap::ModeAdjacency modes[2];
