@@ -147,18 +147,32 @@ core::Aabb SphereClearance::box(const core::Vec3& p, double reach) const {
   };
   if (!clear(lo, hi)) return empty;
   // Round-robin over the six faces, one block layer at a time, so that the box stays as
-  // round as the free space allows.
+  // round as the free space allows. A round first tests the box grown on every open face at
+  // once: when that is clear, the six one-face tests would all pass too (their slabs make up
+  // the same box), so one test replaces them; in open space most rounds are such rounds.
   bool open[6] = {true, true, true, true, true, true};
   for (bool grew = true; grew;) {
     grew = false;
+    int all_lo[3] = {lo[0], lo[1], lo[2]}, all_hi[3] = {hi[0], hi[1], hi[2]};
+    bool any = false;
+    for (int face = 0; face < 6; ++face) {
+      const int d = face / 2;
+      const bool up = face % 2 == 1;
+      if (open[face] && (up ? hi[d] >= lim_hi[d] : lo[d] <= lim_lo[d])) open[face] = false;
+      if (!open[face]) continue;
+      (up ? all_hi[d] : all_lo[d]) += up ? 1 : -1;
+      any = true;
+    }
+    if (any && clear(all_lo, all_hi)) {
+      std::copy(all_lo, all_lo + 3, lo);
+      std::copy(all_hi, all_hi + 3, hi);
+      grew = true;
+      continue;
+    }
     for (int face = 0; face < 6; ++face) {
       if (!open[face]) continue;
       const int d = face / 2;
       const bool up = face % 2 == 1;
-      if (up ? hi[d] >= lim_hi[d] : lo[d] <= lim_lo[d]) {
-        open[face] = false;
-        continue;
-      }
       int a[3] = {lo[0], lo[1], lo[2]}, b[3] = {hi[0], hi[1], hi[2]};
       a[d] = b[d] = up ? hi[d] + 1 : lo[d] - 1;
       if (!clear(a, b)) {

@@ -223,7 +223,8 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
   const std::size_t n = roadmap.nodes.size();
   if (first_new >= n) return;
   const NodeCloud cloud(roadmap.nodes);
-  KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  // Leaves of 32: the group queries below are wide, so fewer, fuller leaves (measured).
+  KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(32));
   tree.buildIndex();
   const double r2 = roadmap.radius * roadmap.radius;
   std::vector<FlightEnd> ends(n);
