@@ -7,9 +7,13 @@
 // stateValid / motionValid behind OMPL's StateValidityChecker / MotionValidator), and use the
 // same rule (every earlier node within R; OMPL through nn->nearestR on its own GNAT index).
 // Both run on one thread and are timed in thread CPU time (`ratio`); sampling is excluded from
-// both (reported separately for ours). Edge counts are reported for both. A second figure,
-// `wall_ratio_2_threads`, is what a user gets by default: our builder on its two threads
-// against OMPL's (single-threaded) milestone loop, in wall-clock time.
+// both (reported separately for ours). Edge counts are reported for both, and the edge sets
+// are compared pair by pair (`edge_sets_equal`). Our builder also uses certificates that need
+// per-node data OMPL's pairwise interface cannot give (clearance balls and boxes at the
+// ends), and the validator's SphereClearance, built once with the map for both and reported
+// as `sphere_clearance_build_ms`. A second figure, `wall_ratio_2_threads`, is what a user
+// gets by default: our builder on its two threads against OMPL's (single-threaded) milestone
+// loop, in wall-clock time.
 
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/ProblemDefinition.h>
@@ -18,11 +22,15 @@
 #include <ompl/geometric/planners/prm/PRM.h>
 #include <ompl/util/Console.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
+#include <utility>
+#include <vector>
 
 #include "bench/bench_result.hpp"
 #include "mapping/scenario_maps.hpp"
+#include "mapping/sphere_clearance.hpp"
 #include "mmprm_oracle_cases.hpp"
 #include "planning/multimodal_planner.hpp"
 
@@ -80,6 +88,7 @@ struct OmplBuild {
   double ms = 0.0;
   double wall_ms = 0.0;
   std::size_t edges = 0;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;  // (i < j), sorted
 };
 
 // OMPL PRM over the air nodes of `r`, radius R; the minimum CPU time over `repeats` builds.
@@ -134,7 +143,31 @@ OmplBuild omplBuild(const planning::MmPrmContext& ctx, const planning::Roadmap& 
     out.ms = std::min(out.ms, ms);
     out.wall_ms = rep == 0 ? wall : std::min(out.wall_ms, wall);
     out.edges = prm->edgeCount();
+    if (rep + 1 == repeats) {
+      // Milestones were added in node order, so vertex v is node v.
+      const og::PRM::Graph& g = prm->getRoadmap();
+      out.pairs.clear();
+      for (auto [e, end] = boost::edges(g); e != end; ++e) {
+        const auto u = static_cast<std::uint32_t>(boost::source(*e, g));
+        const auto v = static_cast<std::uint32_t>(boost::target(*e, g));
+        out.pairs.emplace_back(std::min(u, v), std::max(u, v));
+      }
+      std::sort(out.pairs.begin(), out.pairs.end());
+    }
   }
+  return out;
+}
+
+// Our air edges as sorted (i < j) pairs.
+std::vector<std::pair<std::uint32_t, std::uint32_t>> airPairs(const planning::Roadmap& r) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+  const auto& air = r.adjacency(true);
+  for (std::uint32_t i = 0; i < r.size(); ++i) {
+    for (const auto* e = air.begin(i); e != air.end(i); ++e) {
+      if (e->to > i) out.emplace_back(i, e->to);
+    }
+  }
+  std::sort(out.begin(), out.end());
   return out;
 }
 
@@ -188,6 +221,9 @@ BenchResult buildVsOmpl(const World& w, int n) {
       },
       repeats);
   const OmplBuild peer = omplBuild(ctx, full, airBox(ctx, params), repeats);
+  // Built once with the validator (with the map), outside both timings: reported here.
+  const double clearance_ms =
+      timeMs([&] { const mapping::SphereClearance c(ctx.air->field(), ctx.air->radius()); }, 3);
   BenchResult b;
   b.name = "prm_build_" + w.scenario.name + "_N" + std::to_string(n);
   b.ours_ms = ours_ms;
@@ -199,6 +235,8 @@ BenchResult buildVsOmpl(const World& w, int n) {
              {"ours_edges", ours_edges},
              {"peer_edges", peer.edges},
              {"edge_difference", static_cast<long>(ours_edges) - static_cast<long>(peer.edges)},
+             {"edge_sets_equal", airPairs(ours) == peer.pairs},
+             {"sphere_clearance_build_ms", clearance_ms},
              {"ours_with_sampling_ms", with_sampling},
              {"ours_2_threads_wall_ms", ours_wall_2t},
              {"peer_wall_ms", peer.wall_ms},

@@ -18,23 +18,29 @@ SphereClearance::SphereClearance(const DistanceField& field, double radius)
   // that subtraction's rounding on the safe side.
   const double need = radius + std::sqrt(3.0) * field.resolution_ + 1e-9;
   const std::size_t blocks = std::size_t(bx_) * by_ * bz_;
-  bricks_.assign(blocks, ~std::uint64_t{0});
+  bricks_.assign(blocks, ~std::uint64_t{0});  // voxels past the grid's end stay set
+  // Row by row through the field (sequential reads the prefetcher can follow), reading only
+  // the 4-voxel pieces of blocks that have a voxel below `need` (near obstacles).
+  std::vector<int> near;  // blocks of one block row with a voxel below `need`
   for (int bk = 0; bk < bz_; ++bk) {
     for (int bj = 0; bj < by_; ++bj) {
+      const std::size_t brow = (std::size_t(bk) * by_ + bj) * bx_;
+      near.clear();
       for (int bi = 0; bi < bx_; ++bi) {
-        const std::size_t b = (std::size_t(bk) * by_ + bj) * bx_ + bi;
-        if (field.block_min_[b] >= need) continue;  // every voxel clears
-        std::uint64_t word = ~std::uint64_t{0};     // voxels past the grid's end stay set
-        for (int z = 0; z < 4 && 4 * bk + z < field.nz_; ++z) {
-          for (int y = 0; y < 4 && 4 * bj + y < field.ny_; ++y) {
-            for (int x = 0; x < 4 && 4 * bi + x < field.nx_; ++x) {
-              if (field.dist_[field.index(4 * bi + x, 4 * bj + y, 4 * bk + z)] < need) {
-                word &= ~(std::uint64_t{1} << (x | y << 2 | z << 4));
-              }
-            }
+        if (field.block_min_[brow + bi] < need) near.push_back(bi);
+      }
+      if (near.empty()) continue;
+      for (int k = 4 * bk; k < std::min(4 * bk + 4, field.nz_); ++k) {
+        for (int j = 4 * bj; j < std::min(4 * bj + 4, field.ny_); ++j) {
+          const float* row = &field.dist_[field.index(0, j, k)];
+          const int shift = (j & 3) << 2 | (k & 3) << 4;
+          for (const int bi : near) {
+            std::uint64_t cleared = 0;
+            for (int x = 0; x < 4 && 4 * bi + x < field.nx_; ++x)
+              cleared |= std::uint64_t(row[4 * bi + x] < need) << (x | shift);
+            bricks_[brow + bi] &= ~cleared;
           }
         }
-        bricks_[b] = word;
       }
     }
   }

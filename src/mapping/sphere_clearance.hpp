@@ -6,9 +6,11 @@
 // the full field (a read per step, each waiting for the last); "false" means "unknown" and
 // the caller traces. Each "clear" implies the trace passes, so answers never change.
 //
-// Memory and build: bricks are 1/32 of the field's bytes (440 KB for cast_arena's 20 × 20 ×
-// 8 m at 5 cm, which stays in L2 where the 13 MB field does not); the table 1/16. Built in
-// one pass over the blocks, scanning voxels only in blocks near obstacles (~1 ms).
+// Memory and build: bricks are 1/32 of the field's bytes (440 KB for cast_arena's 10 × 10 ×
+// 4 m at 5 cm, which stays in L2 where the 13 MB field does not); the table 1/16. Built in
+// one pass, reading voxels only in blocks near obstacles: 1.4 ms for cast_arena, 6 ms for
+// warehouse (53 MB field), against 62 ms and 300 ms for the distance field itself
+// (DistanceField::fromMap, measured on this 2-core VM).
 
 #include <cstdint>
 #include <vector>

@@ -41,7 +41,8 @@ class GroundMotionValidator {
 
 class AirMotionValidator {
  public:
-  /// Also builds the field's SphereClearance for the UAS radius (~1 ms).
+  /// Also builds the field's SphereClearance for the UAS radius (1-6 ms on the built-in
+  /// scenarios, see mapping/sphere_clearance.hpp).
   AirMotionValidator(const mapping::DistanceField& field, double radius);
   bool stateValid(const core::Vec3& p) const { return field_->distance(p) >= radius_; }
   /// Symmetric: sphere tracing samples depend on the direction, so both directions trace the
