@@ -55,6 +55,19 @@ std::vector<double> dijkstra(std::size_t n, const std::vector<std::uint32_t>& so
 }
 
 // Costs from a start state over the query graph's states (node * 2 + air).
+// Both modes' CSR arrays equal, edge by edge (targets and costs, in order).
+void expectSameGraph(const planning::Roadmap& a, const planning::Roadmap& b) {
+  for (bool air : {false, true}) {
+    const auto &ma = a.adjacency(air), &mb = b.adjacency(air);
+    EXPECT_EQ(ma.offsets, mb.offsets) << (air ? "air" : "ground");
+    ASSERT_EQ(ma.edges.size(), mb.edges.size()) << (air ? "air" : "ground");
+    for (std::size_t i = 0; i < ma.edges.size(); ++i) {
+      EXPECT_EQ(ma.edges[i].to, mb.edges[i].to);
+      EXPECT_EQ(ma.edges[i].cost, mb.edges[i].cost);
+    }
+  }
+}
+
 std::vector<double> dijkstraFrom(const planning::QueryGraph& g, std::uint32_t start_state) {
   return dijkstra(g.nodeCount() * 2, {start_state}, [&](std::uint32_t u, auto&& relax) {
     g.forEachEdge(u / 2, u % 2, [&](std::uint32_t to, bool air, double c) {
@@ -302,15 +315,7 @@ TEST(Roadmap, SaveLoadRoundTripAndCorruptFiles) {
   r.save(dir / "r.bin");
   const auto l = planning::Roadmap::load(dir / "r.bin");
   ASSERT_EQ(l.nodes.size(), r.nodes.size());
-  for (bool air : {false, true}) {
-    const auto &la = l.adjacency(air), &ra = r.adjacency(air);
-    EXPECT_EQ(la.offsets, ra.offsets);
-    ASSERT_EQ(la.edges.size(), ra.edges.size());
-    for (std::size_t i = 0; i < ra.edges.size(); ++i) {
-      EXPECT_EQ(la.edges[i].to, ra.edges[i].to);
-      EXPECT_EQ(la.edges[i].cost, ra.edges[i].cost);
-    }
-  }
+  expectSameGraph(l, r);
   // Truncated, foreign and corrupted files are rejected with a reason.
   std::filesystem::resize_file(dir / "r.bin", std::filesystem::file_size(dir / "r.bin") / 2);
   EXPECT_THROW(planning::Roadmap::load(dir / "r.bin"), planning::RoadmapFileError);
@@ -608,15 +613,7 @@ TEST(Roadmap, DeterministicForASeed) {
   const auto b = planning::buildMmPrm(w->ctx, p);
   for (std::size_t i = 0; i < a.nodes.size(); ++i)
     EXPECT_EQ(a.nodes[i].position, b.nodes[i].position);
-  for (bool air : {false, true}) {
-    const auto &aa = a.adjacency(air), &ba = b.adjacency(air);
-    EXPECT_EQ(aa.offsets, ba.offsets);
-    ASSERT_EQ(aa.edges.size(), ba.edges.size());
-    for (std::size_t i = 0; i < aa.edges.size(); ++i) {
-      EXPECT_EQ(aa.edges[i].to, ba.edges[i].to);
-      EXPECT_EQ(aa.edges[i].cost, ba.edges[i].cost);
-    }
-  }
+  expectSameGraph(a, b);
 }
 
 TEST(Roadmap, RepairAfterAMapChangeLeavesNoStaleEdges) {
