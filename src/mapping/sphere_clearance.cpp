@@ -77,9 +77,6 @@ bool SphereClearance::voxelsClear(const core::Vec3& a, const core::Vec3& b) cons
   // crosses (an edge or a corner), a sample could land in a voxel the traversal skips.
   constexpr double kNear = 1e-6;
   const int n[3] = {f.nx_, f.ny_, f.nz_};
-  // A large finite "never" for axes the segment does not move along: it keeps the branch-free
-  // updates below free of inf * 0.
-  constexpr double kNever = 1e300;
   int c[3], left[3], step[3];
   double t_max[3], t_delta[3], near[3];
   for (int d = 0; d < 3; ++d) {
@@ -97,36 +94,24 @@ bool SphereClearance::voxelsClear(const core::Vec3& a, const core::Vec3& b) cons
       t_delta[d] = 1.0 / std::abs(dir);
       t_max[d] = (dir > 0.0 ? 1.0 - fa : fa) * t_delta[d];
     } else {
-      t_delta[d] = t_max[d] = kNever;
+      t_delta[d] = t_max[d] = std::numeric_limits<double>::infinity();
     }
     near[d] = kNear * t_delta[d];
   }
   if (!voxelClear(c[0], c[1], c[2])) return false;
-  // Amanatides-Woo, branch-free (the axis to step is unpredictable, and a mispredicted branch
-  // per voxel cost more than the rest of the step): step the axis whose face comes first;
-  // unknown at an edge or a corner (another face within kNear) or when rounding puts the walk
-  // out of step with the end voxel.
-  double tx = t_max[0], ty = t_max[1], tz = t_max[2];
-  int cx = c[0], cy = c[1], cz = c[2], lx = left[0], ly = left[1], lz = left[2];
-  for (int steps = lx + ly + lz; steps > 0; --steps) {
-    const bool ax = (tx < ty) & (tx < tz);
-    const bool ay = !ax & (ty < tz);
-    const bool az = !ax & !ay;
-    const double t = ax ? tx : (ay ? ty : tz);
-    const bool tie =
-        (!ax & (tx - t < near[0])) | (!ay & (ty - t < near[1])) | (!az & (tz - t < near[2]));
-    const bool done = (ax & (lx == 0)) | (ay & (ly == 0)) | (az & (lz == 0));
-    if (tie | done) return false;
-    tx += t_delta[0] * double(ax);
-    ty += t_delta[1] * double(ay);
-    tz += t_delta[2] * double(az);
-    cx += step[0] * int(ax);
-    cy += step[1] * int(ay);
-    cz += step[2] * int(az);
-    lx -= int(ax);
-    ly -= int(ay);
-    lz -= int(az);
-    if (!voxelClear(cx, cy, cz)) return false;
+  // Amanatides-Woo: step the axis whose face comes first; unknown at an edge or a corner
+  // (another face within kNear) or when rounding puts the walk out of step with the end voxel.
+  for (int steps = left[0] + left[1] + left[2]; steps > 0; --steps) {
+    const int ax =
+        t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    const int o1 = ax == 0 ? 1 : 0, o2 = ax == 2 ? 1 : 2;
+    if (t_max[o1] - t_max[ax] < near[o1] || t_max[o2] - t_max[ax] < near[o2] || left[ax] == 0) {
+      return false;
+    }
+    --left[ax];
+    t_max[ax] += t_delta[ax];
+    c[ax] += step[ax];
+    if (!voxelClear(c[0], c[1], c[2])) return false;
   }
   return true;
 }

@@ -31,8 +31,10 @@ class SphereClearance {
   /// samples passes. Also "unknown" (false) where the segment passes within 1e-6 voxels of a
   /// voxel edge or corner, or ends within 1 µm of the field's bounds: a rounded sample could
   /// fall outside the traversed voxels there. Cost: one bit test per voxel crossed, in a
-  /// bitmap that stays cached (~4x cheaper than the trace near obstacles, measured in
-  /// `morphnav bench mmprm`).
+  /// bitmap that stays cached. On the full roadmap segments near obstacles that the block
+  /// test cannot decide: ~230 ns against ~290 ns for the trace in cast_arena, ~240 against
+  /// ~510 ns in warehouse (measured standalone); the MM-PRM builder runs it only on the part
+  /// of a segment its end certificates leave open.
   bool voxelsClear(const core::Vec3& a, const core::Vec3& b) const;
 
   /// An axis-aligned box around p made of whole blocks whose voxels all clear (as above),

@@ -45,12 +45,12 @@ class AirMotionValidator {
   /// scenarios, see mapping/sphere_clearance.hpp).
   AirMotionValidator(const mapping::DistanceField& field, double radius);
   bool stateValid(const core::Vec3& p) const { return field_->distance(p) >= radius_; }
-  /// Symmetric: sphere tracing samples depend on the direction, so both directions trace the
-  /// segment from the same end (otherwise a->b and b->a could disagree near the threshold).
-  /// DistanceField::segmentClear, with the voxel certificate of clearance() tried before the
-  /// trace (the same answers).
+  /// DistanceField::segmentClear, with the voxel certificate of clearance() tried between the
+  /// block test and the trace (the same answers). Symmetric: sphere tracing samples depend on
+  /// the direction, so both directions trace the segment from the same end (otherwise a->b
+  /// and b->a could disagree near the threshold).
   bool motionValid(const core::Vec3& a, const core::Vec3& b) const {
-    const bool swap = std::lexicographical_compare(b.data(), b.data() + 3, a.data(), a.data() + 3);
+    const bool swap = fromSecond(a, b);
     const core::Vec3 &p = swap ? b : a, &q = swap ? a : b;
     return field_->blocksClear(p, q, radius_) || clearance_.voxelsClear(p, q) ||
            field_->traceClear(p, q, radius_);
@@ -58,8 +58,7 @@ class AirMotionValidator {
   /// motionValid() by the sphere trace alone, for callers whose own certificates (e.g. those
   /// of clearance()) already failed on the segment: the same answer, no repeated traversals.
   bool motionValidTraced(const core::Vec3& a, const core::Vec3& b) const {
-    const bool swap = std::lexicographical_compare(b.data(), b.data() + 3, a.data(), a.data() + 3);
-    return swap ? field_->traceClear(b, a, radius_) : field_->traceClear(a, b, radius_);
+    return fromSecond(a, b) ? field_->traceClear(b, a, radius_) : field_->traceClear(a, b, radius_);
   }
   double radius() const { return radius_; }
   const mapping::DistanceField& field() const { return *field_; }
@@ -67,6 +66,11 @@ class AirMotionValidator {
   const mapping::SphereClearance& clearance() const { return clearance_; }
 
  private:
+  // The trace runs from the lexicographically smaller end.
+  static bool fromSecond(const core::Vec3& a, const core::Vec3& b) {
+    return std::lexicographical_compare(b.data(), b.data() + 3, a.data(), a.data() + 3);
+  }
+
   const mapping::DistanceField* field_;
   double radius_;
   mapping::SphereClearance clearance_;
