@@ -31,6 +31,41 @@ struct NodeCloud {
 using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, NodeCloud>,
                                                    NodeCloud, 3, std::uint32_t>;
 
+// A group query's candidates, collected by nanoflann straight into structure-of-arrays form.
+// The group's own members are put in first (in index order) and skipped here, as are the
+// earlier new nodes, which own their pairs with this group.
+struct GroupCandidates {
+  std::vector<double> x, y, z;
+  std::vector<std::uint32_t> id;
+  void clear() {
+    x.clear();
+    y.clear();
+    z.clear();
+    id.clear();
+  }
+  void push(const std::array<double, 3>& p, std::uint32_t j) {
+    x.push_back(p[0]);
+    y.push_back(p[1]);
+    z.push_back(p[2]);
+    id.push_back(j);
+  }
+};
+
+// nanoflann's result-set interface (as its RadiusResultSet) over GroupCandidates.
+struct CandidateCollector {
+  double radius;  // squared, as nanoflann's L2_Simple distances
+  const NodeCloud* cloud;
+  std::uint32_t first_new, group_end;
+  GroupCandidates* out;
+  double worstDist() const { return radius; }
+  bool full() const { return true; }
+  std::size_t size() const { return out->id.size(); }
+  bool addPoint(double dist, std::uint32_t j) {
+    if (dist < radius && (j < first_new || j >= group_end)) out->push(cloud->pts[j], j);
+    return true;
+  }
+};
+
 core::Vec3 airPoint(const MmPrmContext& ctx, const RoadmapNode& n) {
   if (n.kind == NodeKind::kAir) return n.position;
   return n.position + core::Vec3(0, 0, takeoffHeight(ctx));
@@ -184,6 +219,21 @@ bool pairCosts(const MmPrmContext& ctx, double slack, BoxCache& boxes, const Roa
   return std::isfinite(out.ground_ij) || std::isfinite(out.air_ij);
 }
 
+// The widest a group of nodes gets (bounding-box diagonal): 11 / cbrt(expected neighbours
+// per node) R within [2, 8] R (see connectNodes), expecting the nodes to fill their bounding
+// box evenly. Every node counts: a repair's new nodes are scanned against the old ones too.
+double groupWidth(const Roadmap& r) {
+  core::Aabb all{r.nodes.front().position, r.nodes.front().position};
+  for (const RoadmapNode& node : r.nodes) {
+    all.min = all.min.cwiseMin(node.position);
+    all.max = all.max.cwiseMax(node.position);
+  }
+  const core::Vec3 extent = all.size().cwiseMax(core::Vec3::Constant(r.radius));
+  const double ball = 4.0 / 3.0 * M_PI * r.radius * r.radius * r.radius;
+  const double neighbours = static_cast<double>(r.nodes.size()) * ball / extent.prod();
+  return std::clamp(11.0 / std::cbrt(std::max(neighbours, 1.0)), 2.0, 8.0) * r.radius;
+}
+
 }  // namespace
 
 double takeoffHeight(const MmPrmContext& ctx) {
@@ -238,13 +288,15 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
   // Neighbours come group by group: up to kGroup consecutive new nodes (spatially compact
   // after the Z-order sort) share one k-d query of radius R + their spread around the
   // centroid, and each member then filters the shared candidates by its own distance. One
-  // tree descent per group instead of per node (at 5k nodes the per-node queries were a
-  // quarter of the build); the pair set is the same as per-node queries:
+  // tree descent per group instead of per node; the pair set is the same as per-node queries:
   // |q - c| <= |q - p| + |p - c| < R + spread. A group closes before its bounding box grows
-  // past 2 R across (the Z-order curve jumps now and then), so that no member scans a
-  // candidate ball much wider than its own. Group size and spread measured on cast_arena and
-  // warehouse at 1k and 5k nodes: 32 and 2 R were as fast as any setting tried.
-  constexpr std::size_t kGroup = 32;
+  // past `across` (the Z-order curve jumps now and then), so that no member scans a candidate
+  // ball much wider than its own. The best width shrinks as the roadmap gets denser (wider
+  // groups save queries, but every member scans every candidate): measured on cast_arena and
+  // warehouse at 1k and 5k nodes (about 11 to 200 neighbours per node), 11 / cbrt(expected
+  // neighbours) R, kept within [2, 8] R, and 48 members were as fast as any setting tried.
+  constexpr std::size_t kGroup = 48;
+  const double across = groupWidth(roadmap);
   std::vector<std::uint32_t> group_start;  // first node of each group, then n
   for (std::size_t i = first_new; i < n;) {
     group_start.push_back(static_cast<std::uint32_t>(i));
@@ -253,7 +305,7 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
     for (; e < n && e - i < kGroup; ++e) {
       const core::Vec3& q = roadmap.nodes[e].position;
       const core::Aabb grown{box.min.cwiseMin(q), box.max.cwiseMax(q)};
-      if (grown.size().norm() > 2.0 * roadmap.radius) break;
+      if (grown.size().norm() > across) break;
       box = grown;
     }
     i = e;
@@ -267,13 +319,10 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
   }
   const double slack = certificateSlack(ctx);
   auto work = [&](int t) {
-    std::vector<std::pair<std::uint32_t, double>> found;
-    // The group's candidates, structure of arrays, and one member's selection.
-    std::vector<double> cx, cy, cz;
-    std::vector<std::uint32_t> cj, pick;
+    GroupCandidates cand;
+    std::vector<double> d2;  // one member's squared distances to the candidates
+    std::vector<std::uint32_t> pick;
     BoxCache boxes(ctx, ends, roadmap.radius);
-    nanoflann::SearchParams sp;
-    sp.sorted = false;
     auto& out = pairs[static_cast<std::size_t>(t)];
     std::size_t owned = 0;  // nodes whose pairs are in `out`
     for (std::size_t g = static_cast<std::size_t>(t); g < groups;
@@ -287,34 +336,30 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
       for (std::size_t i = lo; i < hi; ++i)
         spread = std::max(spread, (roadmap.nodes[i].position - centre).norm());
       const double reach = roadmap.radius + spread + 1e-9;
-      found.clear();
-      tree.radiusSearch(centre.data(), reach * reach, found, sp);
-      // Earlier new nodes own their pairs with this group: drop them once for all members.
-      cx.clear();
-      cy.clear();
-      cz.clear();
-      cj.clear();
-      for (const auto& [j, d2] : found) {
-        if (j >= first_new && j < lo) continue;
-        cx.push_back(cloud.pts[j][0]);
-        cy.push_back(cloud.pts[j][1]);
-        cz.push_back(cloud.pts[j][2]);
-        cj.push_back(j);
-      }
-      const std::size_t m = cj.size();
+      // The members first, in index order: member t pairs with the members after it.
+      cand.clear();
+      for (std::size_t i = lo; i < hi; ++i)
+        cand.push(cloud.pts[i], static_cast<std::uint32_t>(i));
+      CandidateCollector collect{reach * reach, &cloud, static_cast<std::uint32_t>(first_new),
+                                 static_cast<std::uint32_t>(hi), &cand};
+      tree.findNeighbors(collect, centre.data(), nanoflann::SearchParams());
+      const std::size_t m = cand.id.size();
+      d2.resize(m);
       pick.resize(m);
       for (std::size_t i = lo; i < hi; ++i) {
         const auto& p = cloud.pts[i];
-        // Branch-free selection (a quarter of the candidates pass, unpredictably): nanoflann's
-        // L2_Simple metric and test, term by term, and this node's share of the pairs.
+        const std::size_t c0 = i - lo + 1;
+        // nanoflann's L2_Simple metric and test, term by term; the distances without branches
+        // (the compiler vectorises this loop), then the selection (a quarter of the
+        // candidates pass, unpredictably) without branches either.
+        for (std::size_t c = c0; c < m; ++c) {
+          const double dx = p[0] - cand.x[c], dy = p[1] - cand.y[c], dz = p[2] - cand.z[c];
+          d2[c] = dx * dx + dy * dy + dz * dz;
+        }
         std::size_t k = 0;
-        for (std::size_t c = 0; c < m; ++c) {
-          const double dx = p[0] - cx[c], dy = p[1] - cy[c], dz = p[2] - cz[c];
-          const std::uint32_t j = cj[c];
-          const bool keep =
-              (dx * dx + dy * dy + dz * dz < r2) & (j != i) & !((j >= first_new) & (j < i));
+        for (std::size_t c = c0; c < m; ++c) {
           pick[k] = static_cast<std::uint32_t>(c);
-          k += keep ? 1u : 0u;
+          k += d2[c] < r2 ? 1u : 0u;
         }
         span[i].first = static_cast<std::uint32_t>(out.size());
         // Room for this thread's remaining nodes at the density seen so far (growth is rare:
@@ -328,7 +373,7 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
         PairCosts c;
         for (std::size_t s = 0; s < k; ++s) {
           if (pairCosts(ctx, slack, boxes, roadmap, ends, static_cast<std::uint32_t>(i),
-                        cj[pick[s]], c)) {
+                        cand.id[pick[s]], c)) {
             out.push_back(c);
           }
         }
