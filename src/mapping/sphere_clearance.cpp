@@ -14,6 +14,10 @@ SphereClearance::SphereClearance(const DistanceField& field, double radius)
       bz_(field.bz_),
       block_size_(DistanceField::kBlock * field.resolution_) {
   static_assert(DistanceField::kBlock == 4, "a brick is 4 x 4 x 4 voxels, one bit each");
+  // See voxelsVerdict: the 1e-6 res margin covers the rounding of the trace's sample points.
+  const double res = field.resolution_;
+  if (radius - (0.25 + std::sqrt(3.0)) * res > 1e-6 * res)
+    blocks_below_ = radius - 0.25 * res - 1e-6 * res;
   // The trace fails where distance() = voxel distance - sqrt(3) res < radius; the 1e-9 keeps
   // that subtraction's rounding on the safe side.
   const double need = radius + std::sqrt(3.0) * field.resolution_ + 1e-9;
@@ -60,15 +64,16 @@ SphereClearance::SphereClearance(const DistanceField& field, double radius)
   }
 }
 
-bool SphereClearance::voxelsClear(const core::Vec3& a, const core::Vec3& b) const {
+SphereClearance::Verdict SphereClearance::voxelsVerdict(const core::Vec3& a,
+                                                        const core::Vec3& b) const {
   const DistanceField& f = *field_;
-  if (f.dist_.empty()) return false;
+  if (f.dist_.empty()) return Verdict::kUnknown;
   // Both ends 1 µm inside the bounds: no sample of the trace can round out of them.
   constexpr double kInside = 1e-6;
   for (int d = 0; d < 3; ++d) {
     if (std::min(a[d], b[d]) < f.bounds_.min[d] + kInside ||
         std::max(a[d], b[d]) > f.bounds_.max[d] - kInside) {
-      return false;
+      return Verdict::kUnknown;
     }
   }
   // Voxel coordinates exactly as DistanceField::cellOf() computes them (u >= 0 inside the
@@ -85,7 +90,7 @@ bool SphereClearance::voxelsClear(const core::Vec3& a, const core::Vec3& b) cons
     // u >= 0 here, so int() is floor() (std::floor is a libm call without SSE4.1).
     const int ia = int(ua), ib = int(ub);
     const double fa = ua - ia, fb = ub - ib;  // positions inside the voxel, [0, 1)
-    if (fa < kNear || fa > 1.0 - kNear || fb < kNear || fb > 1.0 - kNear) return false;
+    if (fa < kNear || fa > 1.0 - kNear || fb < kNear || fb > 1.0 - kNear) return Verdict::kUnknown;
     c[d] = std::min(n[d] - 1, ia);
     left[d] = std::abs(std::min(n[d] - 1, ib) - c[d]);
     const double dir = ub - ua;
@@ -98,7 +103,16 @@ bool SphereClearance::voxelsClear(const core::Vec3& a, const core::Vec3& b) cons
     }
     near[d] = kNear * t_delta[d];
   }
-  if (!voxelClear(c[0], c[1], c[2])) return false;
+  // A voxel that does not clear leaves the verdict open (kUnknown) unless it blocks; the walk
+  // goes on, since a later voxel may block.
+  bool open = false;
+  auto visit = [&] {
+    if (voxelClear(c[0], c[1], c[2])) return false;
+    if (voxelBlocks(c[0], c[1], c[2])) return true;
+    open = true;
+    return false;
+  };
+  if (visit()) return Verdict::kBlocked;
   // Amanatides-Woo: step the axis whose face comes first; unknown at an edge or a corner
   // (another face within kNear) or when rounding puts the walk out of step with the end voxel.
   for (int steps = left[0] + left[1] + left[2]; steps > 0; --steps) {
@@ -106,14 +120,14 @@ bool SphereClearance::voxelsClear(const core::Vec3& a, const core::Vec3& b) cons
         t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
     const int o1 = ax == 0 ? 1 : 0, o2 = ax == 2 ? 1 : 2;
     if (t_max[o1] - t_max[ax] < near[o1] || t_max[o2] - t_max[ax] < near[o2] || left[ax] == 0) {
-      return false;
+      return Verdict::kUnknown;
     }
     --left[ax];
     t_max[ax] += t_delta[ax];
     c[ax] += step[ax];
-    if (!voxelClear(c[0], c[1], c[2])) return false;
+    if (visit()) return Verdict::kBlocked;
   }
-  return true;
+  return open ? Verdict::kUnknown : Verdict::kClear;
 }
 
 std::uint32_t SphereClearance::blockedIn(int i0, int j0, int k0, int i1, int j1, int k1) const {

@@ -26,16 +26,34 @@ class SphereClearance {
 
   double radius() const { return radius_; }
 
-  /// True when every voxel the segment a-b crosses (exact voxel traversal) has distance at
-  /// least radius + sqrt(3) res, so that every point DistanceField::traceClear(a, b, radius)
-  /// samples passes. Also "unknown" (false) where the segment passes within 1e-6 voxels of a
-  /// voxel edge or corner, or ends within 1 µm of the field's bounds: a rounded sample could
-  /// fall outside the traversed voxels there. Cost: one bit test per voxel crossed, in a
-  /// bitmap that stays cached. On the full roadmap segments near obstacles that the block
-  /// test cannot decide: ~230 ns against ~290 ns for the trace in cast_arena, ~240 against
-  /// ~510 ns in warehouse (measured standalone); the MM-PRM builder runs it only on the part
-  /// of a segment its end certificates leave open.
-  bool voxelsClear(const core::Vec3& a, const core::Vec3& b) const;
+  /// What the voxel traversal of a segment says about DistanceField::traceClear(a, b, radius)
+  /// (from either end).
+  enum class Verdict : std::uint8_t {
+    kClear,    ///< every voxel crossed has distance >= radius + sqrt(3) res: every sample passes
+    kBlocked,  ///< a voxel crossed is so close to an obstacle that the trace cannot step past it
+    kUnknown,  ///< neither: the caller traces
+  };
+
+  /// Exact voxel traversal of the segment a-b. kClear when every voxel crossed clears (see
+  /// Verdict). kBlocked when one voxel crossed has voxel distance < radius - res / 4 (and
+  /// radius > (1/4 + sqrt(3)) res): distance() there is below radius - (1/4 + sqrt(3)) res,
+  /// and since distance() falls by at most a step + sqrt(3) res between two points, a trace
+  /// step (at most max(distance() - radius, res / 4) long) from a passing sample cannot get
+  /// past such a point, so the trace stops at or before it. kUnknown otherwise, and where the
+  /// segment passes within 1e-6 voxels of a voxel edge or corner, or ends within 1 µm of the
+  /// field's bounds: a rounded sample could fall outside the traversed voxels there. Cost:
+  /// one bit test per voxel crossed, in a bitmap that stays cached, and one field read per
+  /// voxel that does not clear (until the first that blocks). On the full roadmap, segments
+  /// near obstacles that the block test cannot decide: ~230 ns against ~290 ns for the trace
+  /// in cast_arena, ~240 against ~510 ns in warehouse for the clear ones (measured
+  /// standalone); blocked ones mostly stop at their first voxel inside an obstacle's
+  /// clearance, where the trace creeps in steps of res / 4. The MM-PRM builder runs it only on
+  /// the part of a segment its end certificates leave open.
+  Verdict voxelsVerdict(const core::Vec3& a, const core::Vec3& b) const;
+  /// voxelsVerdict(a, b) == kClear.
+  bool voxelsClear(const core::Vec3& a, const core::Vec3& b) const {
+    return voxelsVerdict(a, b) == Verdict::kClear;
+  }
 
   /// An axis-aligned box around p made of whole blocks whose voxels all clear (as above),
   /// grown greedily face by face (the box inflation of safe-flight-corridor planners, Liu et
@@ -58,8 +76,14 @@ class SphereClearance {
     return sums_[(std::size_t(k) * (by_ + 1) + j) * (bx_ + 1) + i];
   }
 
+  // A voxel whose field value is below this blocks (see voxelsVerdict); -1 when none can.
+  bool voxelBlocks(int i, int j, int k) const {
+    return field_->dist_[field_->index(i, j, k)] < blocks_below_;
+  }
+
   const DistanceField* field_;
   double radius_;
+  double blocks_below_ = -1.0;
   int bx_ = 0, by_ = 0, bz_ = 0;
   double block_size_ = 0.0;
   std::vector<std::uint64_t> bricks_;

@@ -179,11 +179,14 @@ bool flightClear(const MmPrmContext& ctx, double slack, BoxCache& boxes, std::ui
       from_b = std::max(from_b, len * insideUpTo(boxes(j), eb.point, ea.point));
     }
     if (from_a + from_b >= len) return true;
-    // The voxels of the part neither end certifies (overlapping both parts by 1 µm).
+    // The voxels of the part neither end certifies (overlapping both parts by 1 µm): a voxel
+    // that blocks there blocks the whole segment's trace too.
     const double s0 = std::clamp((from_a - 1e-6) / len, 0.0, 1.0);
     const double s1 = std::clamp(1.0 - (from_b - 1e-6) / len, 0.0, 1.0);
     const core::Vec3 d = eb.point - ea.point;
-    if (ctx.air->clearance().voxelsClear(ea.point + s0 * d, ea.point + s1 * d)) return true;
+    using Verdict = mapping::SphereClearance::Verdict;
+    const Verdict v = ctx.air->clearance().voxelsVerdict(ea.point + s0 * d, ea.point + s1 * d);
+    if (v != Verdict::kUnknown) return v == Verdict::kClear;
   }
   // The boxes hold the field's clear blocks along the segment (its block test would fail),
   // and the voxels were just tested.

@@ -45,15 +45,23 @@ class AirMotionValidator {
   /// scenarios, see mapping/sphere_clearance.hpp).
   AirMotionValidator(const mapping::DistanceField& field, double radius);
   bool stateValid(const core::Vec3& p) const { return field_->distance(p) >= radius_; }
-  /// DistanceField::segmentClear, with the voxel certificate of clearance() tried between the
-  /// block test and the trace (the same answers). Symmetric: sphere tracing samples depend on
-  /// the direction, so both directions trace the segment from the same end (otherwise a->b
-  /// and b->a could disagree near the threshold).
+  /// DistanceField::segmentClear, with the voxel verdict of clearance() (clear, or blocked)
+  /// tried between the block test and the trace (the same answers). Symmetric: sphere tracing
+  /// samples depend on the direction, so both directions trace the segment from the same end
+  /// (otherwise a->b and b->a could disagree near the threshold).
   bool motionValid(const core::Vec3& a, const core::Vec3& b) const {
     const bool swap = fromSecond(a, b);
     const core::Vec3 &p = swap ? b : a, &q = swap ? a : b;
-    return field_->blocksClear(p, q, radius_) || clearance_.voxelsClear(p, q) ||
-           field_->traceClear(p, q, radius_);
+    if (field_->blocksClear(p, q, radius_)) return true;
+    switch (clearance_.voxelsVerdict(p, q)) {
+      case mapping::SphereClearance::Verdict::kClear:
+        return true;
+      case mapping::SphereClearance::Verdict::kBlocked:
+        return false;
+      case mapping::SphereClearance::Verdict::kUnknown:
+        break;
+    }
+    return field_->traceClear(p, q, radius_);
   }
   /// motionValid() by the sphere trace alone, for callers whose own certificates (e.g. those
   /// of clearance()) already failed on the segment: the same answer, no repeated traversals.

@@ -295,12 +295,12 @@ TEST(SphereClearance, BoxStretchesAlongAWall) {
 
 // --- Voxels ------------------------------------------------------------------------------
 
-// voxelsClear() may only say "clear" when the sphere trace agrees (it is a certificate for
-// traceClear()), on random segments among random boxes and on adversarial ones: endpoints on
+// voxelsVerdict() may only say "clear" when the sphere trace passes and "blocked" when it fails
+// (from either end), on random segments among random boxes and on adversarial ones: endpoints on
 // voxel faces, edges and corners, axis-aligned segments lying in voxel face planes, and
 // segments along the bounds. It must also be useful: decide most clear segments near
-// obstacles that the block certificate cannot.
-TEST(SphereClearance, VoxelCertificateImpliesTheTracePasses) {
+// obstacles that the block certificate cannot, and most blocked ones.
+TEST(SphereClearance, VoxelVerdictsAgreeWithTheTrace) {
   const core::Aabb area{{0, 0, 0}, {6, 5, 3}};
   const DistanceField f = randomBoxesField(11, area);
   std::mt19937 rng(11);
@@ -314,7 +314,8 @@ TEST(SphereClearance, VoxelCertificateImpliesTheTracePasses) {
   // A coordinate on the voxel lattice (faces at multiples of 0.05 from the origin, which is
   // -0.05 here: the grid is padded by one voxel).
   auto onLattice = [](int v) { return -0.05 + 0.05 * v; };
-  int certified = 0, near_clear = 0, near_certified = 0;
+  int certified = 0, near_clear = 0, near_certified = 0, blocked = 0, random_blocked = 0,
+      random_decided = 0;
   for (int k = 0; k < 20000; ++k) {
     Vec3 a, b;
     const int what = kind(rng);
@@ -346,16 +347,32 @@ TEST(SphereClearance, VoxelCertificateImpliesTheTracePasses) {
     const SphereClearance& sc = radii[static_cast<std::size_t>(pick(rng))];
     const double radius = sc.radius();
     const bool traced = f.traceClear(a, b, radius) && f.traceClear(b, a, radius);
-    if (sc.voxelsClear(a, b)) {
+    const SphereClearance::Verdict verdict = sc.voxelsVerdict(a, b);
+    EXPECT_EQ(sc.voxelsClear(a, b), verdict == SphereClearance::Verdict::kClear);
+    if (verdict == SphereClearance::Verdict::kClear) {
       ++certified;
       EXPECT_TRUE(f.traceClear(a, b, radius)) << a.transpose() << " -> " << b.transpose();
       EXPECT_TRUE(f.segmentClear(a, b, radius));
     }
+    if (verdict == SphereClearance::Verdict::kBlocked) {
+      ++blocked;
+      // From either end: the trace cannot step past the blocking voxel.
+      EXPECT_FALSE(f.traceClear(a, b, radius)) << a.transpose() << " -> " << b.transpose();
+      EXPECT_FALSE(f.traceClear(b, a, radius)) << b.transpose() << " -> " << a.transpose();
+    }
     if (what == 0 && traced && !f.blocksClear(a, b, radius)) {
       ++near_clear;
-      near_certified += sc.voxelsClear(a, b) ? 1 : 0;
+      near_certified += verdict == SphereClearance::Verdict::kClear ? 1 : 0;
+    }
+    if (what == 0 && !f.traceClear(a, b, radius)) {
+      ++random_blocked;
+      random_decided += verdict == SphereClearance::Verdict::kBlocked ? 1 : 0;
     }
   }
+  EXPECT_GT(blocked, 1000);
+  // Half the random blocked segments (1424 of 2645 when written; the rest only graze an
+  // obstacle's clearance, or end within a voxel of one or of the bounds, small radii first).
+  EXPECT_GT(random_decided, random_blocked / 2) << random_decided << " of " << random_blocked;
   EXPECT_GT(certified, 1000);
   EXPECT_GT(near_clear, 200);
   // Most of the random clear segments that blocks cannot decide.
