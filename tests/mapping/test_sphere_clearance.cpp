@@ -27,14 +27,28 @@ bool isEmpty(const core::Aabb& b) {
   return (b.min.array() > b.max.array()).any();
 }
 
-// Random boxes strictly inside `area` (no solid reaches the padding voxels outside it), on a
-// ground plane at z = 0.
-DistanceField randomBoxesField(std::uint32_t seed, const core::Aabb& area) {
+// The usual test world, and a long one (81 blocks of 0.2 m along x, more than a 64-bit word
+// of blocks): boxes far from the origin and long segments.
+const core::Aabb kArea{{0, 0, 0}, {6, 5, 3}};
+const core::Aabb kWideArea{{0, 0, 0}, {16, 2.5, 2}};
+
+// A point in `area`; in the long one, half of them within 2 m of x = 12.75 (where block 64
+// starts: -0.05 + 64 * 0.2).
+Vec3 samplePoint(const core::Aabb& area, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  Vec3 p = area.min + Vec3(u01(rng), u01(rng), u01(rng)).cwiseProduct(area.size());
+  if (area.max.x() > 12.75 && u01(rng) < 0.5) p.x() = 10.75 + 4.0 * u01(rng);
+  return p;
+}
+
+// `count` random boxes strictly inside `area` (no solid reaches the padding voxels outside
+// it), on a ground plane at z = 0.
+DistanceField randomBoxesField(std::uint32_t seed, const core::Aabb& area, int count = 12) {
   std::mt19937 rng(seed);
   const Vec3 span = area.size();
   std::uniform_real_distribution<double> u01(0.0, 1.0), us(0.1, 0.8);
   std::vector<world::Solid> solids;
-  for (int i = 0; i < 12; ++i) {
+  for (int i = 0; i < count; ++i) {
     const Vec3 c(0.5 + (span.x() - 1.0) * u01(rng), 0.5 + (span.y() - 1.0) * u01(rng),
                  0.5 + (span.z() - 1.0) * u01(rng));
     solids.push_back(world::Solid::box(area.min + c, {us(rng), us(rng), us(rng)}));
@@ -81,17 +95,17 @@ void forEveryVoxelOf(const core::Aabb& box, F f) {
 // exactly when p's own block fails the blocksClear() test (checked as the one-point segment
 // p -> p, which visits only p's block).
 TEST(SphereClearance, BoxesAreClearContainTheirPointAndStayWithinReach) {
-  const core::Aabb area{{0, 0, 0}, {6, 5, 3}};
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   int boxes = 0, empties = 0, large = 0, samples = 0, unsound = 0, pairs = 0;
-  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
-    const DistanceField f = randomBoxesField(seed, area);
+  for (std::uint32_t seed = 1; seed <= 4; ++seed) {
+    const core::Aabb area = seed <= 3 ? kArea : kWideArea;
+    const DistanceField f = randomBoxesField(seed, area, seed <= 3 ? 12 : 30);
     for (int trial = 0; trial < 3; ++trial) {
       const double radius = 0.1 + 0.5 * u01(rng);
       const SphereClearance cb(f, radius);
       for (int k = 0; k < 40; ++k) {
-        const Vec3 p(6.0 * u01(rng), 5.0 * u01(rng), 3.0 * u01(rng));
+        const Vec3 p = samplePoint(area, rng);
         const double reach = 0.1 + 1.4 * u01(rng);
         const core::Aabb box = cb.box(p, reach);
         const std::string where = "seed " + std::to_string(seed) + " r " + std::to_string(radius) +
@@ -157,17 +171,17 @@ TEST(SphereClearance, BoxesAreClearContainTheirPointAndStayWithinReach) {
 // grown one block farther on that face would contain that voxel (and fail the soundness test
 // above); one that stopped a block early would find no such voxel here.
 TEST(SphereClearance, BoxFacesStopAtTheFirstBlockedLayer) {
-  const core::Aabb area{{0, 0, 0}, {6, 5, 3}};
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   int faces = 0, at_limit = 0;
-  for (std::uint32_t seed = 4; seed <= 6; ++seed) {
-    const DistanceField f = randomBoxesField(seed, area);
+  for (std::uint32_t seed = 4; seed <= 7; ++seed) {
+    const core::Aabb area = seed <= 6 ? kArea : kWideArea;
+    const DistanceField f = randomBoxesField(seed, area, seed <= 6 ? 12 : 30);
     for (double radius : {0.12, 0.3, 0.5}) {
       const double need = radius + kVoxelSlack;
       const SphereClearance cb(f, radius);
       for (int k = 0; k < 40; ++k) {
-        const Vec3 p(6.0 * u01(rng), 5.0 * u01(rng), 3.0 * u01(rng));
+        const Vec3 p = samplePoint(area, rng);
         const double reach = 0.3 + 2.0 * u01(rng);
         const core::Aabb box = cb.box(p, reach);
         if (isEmpty(box)) continue;
