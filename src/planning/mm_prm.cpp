@@ -172,12 +172,17 @@ double insideUpTo(const core::Aabb& box, const core::Vec3& a, const core::Vec3& 
 bool flightClear(const MmPrmContext& ctx, double slack, BoxCache& boxes, std::uint32_t i,
                  std::uint32_t j, const FlightEnd& ea, const FlightEnd& eb, double len) {
   if (ea.in_bounds && eb.in_bounds && len > 0.0) {
-    double from_a = ea.clearance - slack, from_b = eb.clearance - slack;  // metres certified
+    // Metres certified from each end (none where the clearance is below the slack).
+    double from_a = std::max(0.0, ea.clearance - slack),
+           from_b = std::max(0.0, eb.clearance - slack);
     if (from_a + from_b >= len) return true;
-    if (from_a < len) from_a = std::max(from_a, len * insideUpTo(boxes(i), ea.point, eb.point));
-    if (from_a + from_b < len) {
-      from_b = std::max(from_b, len * insideUpTo(boxes(j), eb.point, ea.point));
-    }
+    // The box of the end nearer an obstacle first: its ball certifies less, and along a wall
+    // its box stretches farther (measured in warehouse: builds 2-5 % faster than a's first).
+    auto boxA = [&] { from_a = std::max(from_a, len * insideUpTo(boxes(i), ea.point, eb.point)); };
+    auto boxB = [&] { from_b = std::max(from_b, len * insideUpTo(boxes(j), eb.point, ea.point)); };
+    const bool a_first = ea.clearance <= eb.clearance;
+    a_first ? boxA() : boxB();
+    if (from_a + from_b < len) a_first ? boxB() : boxA();
     if (from_a + from_b >= len) return true;
     // The voxels of the part neither end certifies (overlapping both parts by 1 µm): a voxel
     // that blocks there blocks the whole segment's trace too.
@@ -222,10 +227,10 @@ bool pairCosts(const MmPrmContext& ctx, double slack, BoxCache& boxes, const Roa
   return std::isfinite(out.ground_ij) || std::isfinite(out.air_ij);
 }
 
-// The widest a group of nodes gets (bounding-box diagonal): 11 / cbrt(expected neighbours
-// per node) R within [2, 8] R (see connectNodes), expecting the nodes to fill their bounding
-// box evenly. Every node counts: a repair's new nodes are scanned against the old ones too.
-double groupWidth(const Roadmap& r) {
+// Neighbours per node within R if the nodes filled their bounding box evenly: what the
+// builder's work sizes (candidate scans, box reach) are tuned by. Every node counts (a
+// repair's new nodes are scanned against the old ones too).
+double expectedNeighbours(const Roadmap& r) {
   core::Aabb all{r.nodes.front().position, r.nodes.front().position};
   for (const RoadmapNode& node : r.nodes) {
     all.min = all.min.cwiseMin(node.position);
@@ -233,8 +238,7 @@ double groupWidth(const Roadmap& r) {
   }
   const core::Vec3 extent = all.size().cwiseMax(core::Vec3::Constant(r.radius));
   const double ball = 4.0 / 3.0 * M_PI * r.radius * r.radius * r.radius;
-  const double neighbours = static_cast<double>(r.nodes.size()) * ball / extent.prod();
-  return std::clamp(11.0 / std::cbrt(std::max(neighbours, 1.0)), 2.0, 8.0) * r.radius;
+  return std::max(1.0, static_cast<double>(r.nodes.size()) * ball / extent.prod());
 }
 
 }  // namespace
@@ -299,7 +303,8 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
   // warehouse at 1k and 5k nodes (about 11 to 200 neighbours per node), 11 / cbrt(expected
   // neighbours) R, kept within [2, 8] R, and 48 members were as fast as any setting tried.
   constexpr std::size_t kGroup = 48;
-  const double across = groupWidth(roadmap);
+  const double neighbours = expectedNeighbours(roadmap);
+  const double across = std::clamp(11.0 / std::cbrt(neighbours), 2.0, 8.0) * roadmap.radius;
   std::vector<std::uint32_t> group_start;  // first node of each group, then n
   for (std::size_t i = first_new; i < n;) {
     group_start.push_back(static_cast<std::uint32_t>(i));
@@ -321,11 +326,14 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
       owner[i] = static_cast<std::uint32_t>(g % static_cast<std::size_t>(threads));
   }
   const double slack = certificateSlack(ctx);
+  // Boxes reach R where a node has many neighbours to share its box with, R / 2 where it has
+  // few (half the growth steps; measured best at about 11 and 55 neighbours per node).
+  const double box_reach = std::clamp(neighbours / 40.0, 0.5, 1.0) * roadmap.radius;
   auto work = [&](int t) {
     GroupCandidates cand;
     std::vector<double> d2;  // one member's squared distances to the candidates
     std::vector<std::uint32_t> pick;
-    BoxCache boxes(ctx, ends, roadmap.radius);
+    BoxCache boxes(ctx, ends, box_reach);
     auto& out = pairs[static_cast<std::size_t>(t)];
     std::size_t owned = 0;  // nodes whose pairs are in `out`
     for (std::size_t g = static_cast<std::size_t>(t); g < groups;
