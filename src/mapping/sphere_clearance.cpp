@@ -23,6 +23,7 @@ SphereClearance::SphereClearance(const DistanceField& field, double radius)
   const double need = radius + std::sqrt(3.0) * field.resolution_ + 1e-9;
   const std::size_t blocks = std::size_t(bx_) * by_ * bz_;
   bricks_.assign(blocks, ~std::uint64_t{0});  // voxels past the grid's end stay set
+  blocking_.assign(blocks, 0);
   // Row by row through the field (sequential reads the prefetcher can follow), reading only
   // the 4-voxel pieces of blocks that have a voxel below `need` (near obstacles).
   std::vector<int> near;  // blocks of one block row with a voxel below `need`
@@ -39,26 +40,31 @@ SphereClearance::SphereClearance(const DistanceField& field, double radius)
           const float* row = &field.dist_[field.index(0, j, k)];
           const int shift = (j & 3) << 2 | (k & 3) << 4;
           for (const int bi : near) {
-            std::uint64_t cleared = 0;
-            for (int x = 0; x < 4 && 4 * bi + x < field.nx_; ++x)
-              cleared |= std::uint64_t(row[4 * bi + x] < need) << (x | shift);
+            std::uint64_t cleared = 0, blocks_here = 0;
+            for (int x = 0; x < 4 && 4 * bi + x < field.nx_; ++x) {
+              const float v = row[4 * bi + x];
+              cleared |= std::uint64_t(v < need) << (x | shift);
+              blocks_here |= std::uint64_t(v < blocks_below_) << (x | shift);
+            }
             bricks_[brow + bi] &= ~cleared;
+            blocking_[brow + bi] |= blocks_here;
           }
         }
       }
     }
   }
   sums_.assign(std::size_t(bx_ + 1) * (by_ + 1) * (bz_ + 1), 0);
-  auto at = [&](int i, int j, int k) -> std::uint32_t& {
+  auto at = [&](int i, int j, int k) -> std::uint16_t& {
     return sums_[(std::size_t(k) * (by_ + 1) + j) * (bx_ + 1) + i];
   };
   for (int k = 0; k < bz_; ++k) {
     for (int j = 0; j < by_; ++j) {
       for (int i = 0; i < bx_; ++i) {
         const bool blocked = bricks_[(std::size_t(k) * by_ + j) * bx_ + i] != ~std::uint64_t{0};
-        at(i + 1, j + 1, k + 1) = (blocked ? 1u : 0u) + at(i, j + 1, k + 1) + at(i + 1, j, k + 1) +
-                                  at(i + 1, j + 1, k) - at(i, j, k + 1) - at(i, j + 1, k) -
-                                  at(i + 1, j, k) + at(i, j, k);
+        // Counts modulo 2^16 (the conversion to uint16_t wraps): see anyBlockedIn.
+        at(i + 1, j + 1, k + 1) = static_cast<std::uint16_t>(
+            (blocked ? 1 : 0) + at(i, j + 1, k + 1) + at(i + 1, j, k + 1) + at(i + 1, j + 1, k) -
+            at(i, j, k + 1) - at(i, j + 1, k) - at(i + 1, j, k) + at(i, j, k));
       }
     }
   }
@@ -76,17 +82,19 @@ SphereClearance::Verdict SphereClearance::voxelsVerdict(const core::Vec3& a,
       return Verdict::kUnknown;
     }
   }
-  // Voxel coordinates exactly as DistanceField::cellOf() computes them (u >= 0 inside the
-  // bounds, so int() is floor()). A sample of the trace lies within ~1e-12 voxels of the
-  // segment; where the segment comes within kNear of a voxel face other than the one it
-  // crosses (an edge or a corner), a sample could land in a voxel the traversal skips.
+  // Voxel coordinates as DistanceField::cellOf() computes them (u >= 0 inside the bounds, so
+  // int() is floor()). A sample of the trace lies within ~1e-12 voxels of the segment; where
+  // the segment comes within kNear of a voxel face other than the one it crosses (an edge or
+  // a corner), a sample could land in a voxel the traversal skips.
   constexpr double kNear = 1e-6;
   const int n[3] = {f.nx_, f.ny_, f.nz_};
+  const double inv_res = 1.0 / f.resolution_;
   int c[3], left[3], step[3];
   double t_max[3], t_delta[3], near[3];
   for (int d = 0; d < 3; ++d) {
-    const double ua = (a[d] - f.origin_[d]) / f.resolution_;
-    const double ub = (b[d] - f.origin_[d]) / f.resolution_;
+    // Multiplied by 1 / res: within 1e-13 voxels of cellOf()'s quotient, far inside kNear.
+    const double ua = (a[d] - f.origin_[d]) * inv_res;
+    const double ub = (b[d] - f.origin_[d]) * inv_res;
     // u >= 0 here, so int() is floor() (std::floor is a libm call without SSE4.1).
     const int ia = int(ua), ib = int(ub);
     const double fa = ua - ia, fb = ub - ib;  // positions inside the voxel, [0, 1)
@@ -130,9 +138,24 @@ SphereClearance::Verdict SphereClearance::voxelsVerdict(const core::Vec3& a,
   return open ? Verdict::kUnknown : Verdict::kClear;
 }
 
-std::uint32_t SphereClearance::blockedIn(int i0, int j0, int k0, int i1, int j1, int k1) const {
-  return sum(i1, j1, k1) - sum(i0, j1, k1) - sum(i1, j0, k1) - sum(i1, j1, k0) + sum(i0, j0, k1) +
-         sum(i0, j1, k0) + sum(i1, j0, k0) - sum(i0, j0, k0);
+bool SphereClearance::anyBlockedIn(int i0, int j0, int k0, int i1, int j1, int k1) const {
+  const int size[3] = {i1 - i0, j1 - j0, k1 - k0};
+  if (std::int64_t{size[0]} * size[1] * size[2] >= 65536) {
+    // The count could wrap to 0: halve the longest side.
+    const int d = size[0] >= size[1] && size[0] >= size[2] ? 0 : size[1] >= size[2] ? 1 : 2;
+    int lo[3] = {i0, j0, k0}, hi[3] = {i1, j1, k1};
+    const int mid = lo[d] + size[d] / 2;
+    hi[d] = mid;
+    if (anyBlockedIn(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2])) return true;
+    lo[d] = mid;
+    hi[d] = d == 0 ? i1 : d == 1 ? j1 : k1;
+    return anyBlockedIn(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+  }
+  // Exact: the true count is below 2^16, so it is its own residue.
+  const auto count = static_cast<std::uint16_t>(
+      sum(i1, j1, k1) - sum(i0, j1, k1) - sum(i1, j0, k1) - sum(i1, j1, k0) + sum(i0, j0, k1) +
+      sum(i0, j1, k0) + sum(i1, j0, k0) - sum(i0, j0, k0));
+  return count != 0;
 }
 
 core::Aabb SphereClearance::box(const core::Vec3& p, double reach) const {
@@ -148,7 +171,7 @@ core::Aabb SphereClearance::box(const core::Vec3& p, double reach) const {
     lim_hi[d] = std::clamp(int(std::floor(u + reach / block_size_)), 0, nb[d] - 1);
   }
   auto clear = [&](const int* a, const int* b) {
-    return blockedIn(a[0], a[1], a[2], b[0] + 1, b[1] + 1, b[2] + 1) == 0;
+    return !anyBlockedIn(a[0], a[1], a[2], b[0] + 1, b[1] + 1, b[2] + 1);
   };
   if (!clear(lo, hi)) return empty;
   // Round-robin over the six faces, one block layer at a time, so that the box stays as

@@ -66,28 +66,33 @@ class SphereClearance {
   core::Aabb box(const core::Vec3& p, double reach) const;
 
  private:
-  bool voxelClear(int i, int j, int k) const {
-    const std::uint64_t word = bricks_[(std::size_t(k >> 2) * by_ + (j >> 2)) * bx_ + (i >> 2)];
+  // Voxel (i, j, k)'s bit in a bitmap of bricks (one word per block).
+  bool bitOf(const std::vector<std::uint64_t>& bits, int i, int j, int k) const {
+    const std::uint64_t word = bits[(std::size_t(k >> 2) * by_ + (j >> 2)) * bx_ + (i >> 2)];
     return (word >> ((i & 3) | (j & 3) << 2 | (k & 3) << 4)) & 1u;
   }
-  // Blocks that do not clear in [i0, i1) x [j0, j1) x [k0, k1).
-  std::uint32_t blockedIn(int i0, int j0, int k0, int i1, int j1, int k1) const;
-  std::uint32_t sum(int i, int j, int k) const {
+  bool voxelClear(int i, int j, int k) const { return bitOf(bricks_, i, j, k); }
+  // Whether a block in [i0, i1) x [j0, j1) x [k0, k1) does not clear.
+  bool anyBlockedIn(int i0, int j0, int k0, int i1, int j1, int k1) const;
+  std::uint16_t sum(int i, int j, int k) const {
     return sums_[(std::size_t(k) * (by_ + 1) + j) * (bx_ + 1) + i];
   }
 
-  // A voxel whose field value is below this blocks (see voxelsVerdict); -1 when none can.
-  bool voxelBlocks(int i, int j, int k) const {
-    return field_->dist_[field_->index(i, j, k)] < blocks_below_;
-  }
+  bool voxelBlocks(int i, int j, int k) const { return bitOf(blocking_, i, j, k); }
 
   const DistanceField* field_;
   double radius_;
-  double blocks_below_ = -1.0;
+  double blocks_below_ = -1.0;  // a voxel whose field value is below this blocks; -1: none
   int bx_ = 0, by_ = 0, bz_ = 0;
   double block_size_ = 0.0;
   std::vector<std::uint64_t> bricks_;
-  std::vector<std::uint32_t> sums_;
+  // Voxels that block (field value < blocks_below_), in the same bricks: a field read for
+  // every non-clearing voxel a traversal met went to DRAM (the field does not stay cached).
+  std::vector<std::uint64_t> blocking_;
+  // Summed-volume table of the blocks that do not clear, modulo 2^16: half the bytes of
+  // 32-bit counts (450 KB instead of 900 KB for warehouse, fewer cache misses per box), exact
+  // for any box of fewer than 65536 blocks (anyBlockedIn splits larger ones).
+  std::vector<std::uint16_t> sums_;
 };
 
 }  // namespace morphnav::mapping

@@ -149,14 +149,15 @@ class BoxCache {
   std::vector<std::uint8_t> known_;
 };
 
-// The parameter s in [0, 1] up to which segment a -> b stays inside `box` (0 unless a is in it).
-double insideUpTo(const core::Aabb& box, const core::Vec3& a, const core::Vec3& b) {
-  if (!box.contains(a)) return 0.0;
+// The parameter s in [0, 1] up to which the segment from + s (to - from) stays inside `box`
+// (0 unless `from` is in it); `step` holds 1 / (to - from) per axis, 0 where they are equal
+// (one set of divisions per pair serves both ends' boxes, with step negated for the other end).
+double insideUpTo(const core::Aabb& box, const core::Vec3& from, const core::Vec3& step) {
+  if (!box.contains(from)) return 0.0;
   double s = 1.0;
   for (int d = 0; d < 3; ++d) {
-    const double delta = b[d] - a[d];
-    if (delta > 0.0) s = std::min(s, (box.max[d] - a[d]) / delta);
-    if (delta < 0.0) s = std::min(s, (box.min[d] - a[d]) / delta);
+    if (step[d] > 0.0) s = std::min(s, (box.max[d] - from[d]) * step[d]);
+    if (step[d] < 0.0) s = std::min(s, (box.min[d] - from[d]) * step[d]);
   }
   return s;
 }
@@ -178,8 +179,13 @@ bool flightClear(const MmPrmContext& ctx, double slack, BoxCache& boxes, std::ui
     if (from_a + from_b >= len) return true;
     // The box of the end nearer an obstacle first: its ball certifies less, and along a wall
     // its box stretches farther (measured in warehouse: builds 2-5 % faster than a's first).
-    auto boxA = [&] { from_a = std::max(from_a, len * insideUpTo(boxes(i), ea.point, eb.point)); };
-    auto boxB = [&] { from_b = std::max(from_b, len * insideUpTo(boxes(j), eb.point, ea.point)); };
+    core::Vec3 step;
+    for (int d = 0; d < 3; ++d) {
+      const double delta = eb.point[d] - ea.point[d];
+      step[d] = delta != 0.0 ? 1.0 / delta : 0.0;
+    }
+    auto boxA = [&] { from_a = std::max(from_a, len * insideUpTo(boxes(i), ea.point, step)); };
+    auto boxB = [&] { from_b = std::max(from_b, len * insideUpTo(boxes(j), eb.point, -step)); };
     const bool a_first = ea.clearance <= eb.clearance;
     a_first ? boxA() : boxB();
     if (from_a + from_b < len) a_first ? boxB() : boxA();

@@ -307,6 +307,32 @@ TEST(SphereClearance, BoxStretchesAlongAWall) {
   EXPECT_NEAR(lower.max.y(), 1.55 - m, 1e-9);
 }
 
+// A box over more than 65536 blocks (the table's counts wrap at 2^16, so such emptiness
+// tests are split): an open world of 80 x 70 x 20 blocks (1 m blocks at 0.25 m voxels) with
+// a wall across it; from far away, with the reach covering the world, the box stops at the
+// wall, its last growth steps testing some 90000 blocks at once.
+TEST(SphereClearance, BoxOverMoreBlocksThanTheCountsHold) {
+  constexpr double kCoarse = 0.25;
+  const core::Aabb area{{0, 0, 0}, {80, 70, 20}};
+  const world::World w(area, 0.0, {world::Solid::box({70.5, 35.0, 10.0}, {1.0, 70.0, 20.0})});
+  OccupancyMap map(kCoarse);
+  map.fillFromWorld(w, true);
+  const DistanceField f = DistanceField::fromMap(map, area);
+  const SphereClearance cb(f, 0.3);
+  const core::Aabb box = cb.box({20.0, 35.0, 10.0}, 200.0);
+  ASSERT_FALSE(isEmpty(box));
+  const double m = 1e-6;
+  EXPECT_NEAR(box.min.x(), 0.0 + m, 1e-9);
+  EXPECT_NEAR(box.min.y(), 0.0 + m, 1e-9);
+  EXPECT_NEAR(box.max.y(), 70.0 - m, 1e-9);
+  EXPECT_NEAR(box.max.z(), 20.0 - m, 1e-9);
+  // The wall's face x = 70 (voxel centres from 70.125): blocks of 1 m from -0.25; a block
+  // clears when its voxel centres are >= 0.3 + sqrt(3) 0.25 = 0.733 away, so the box ends at
+  // the block boundary 68.75 (centres up to 68.625, 1.5 m away; the next block's reach 69.625).
+  EXPECT_NEAR(box.max.x(), 68.75 - m, 1e-9);
+  EXPECT_GT(box.size().prod(), 65536.0);  // m^3, = blocks
+}
+
 // --- Voxels ------------------------------------------------------------------------------
 
 // voxelsVerdict() may only say "clear" when the sphere trace passes and "blocked" when it fails
