@@ -24,6 +24,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -197,29 +198,31 @@ BenchResult buildVsOmpl(const World& w, int n) {
   params.threads = 1;  // OMPL's PRM connects on the calling thread too
   const planning::MultiModalPlanner mm(w.scenario, w.maps, params);
   const auto& ctx = mm.context();
-  // Best of several builds for both (the first one also pays for cold caches and page faults).
-  const int repeats = n >= 20000 ? 1 : n > 1000 ? 5 : 15;
+  // Best of several builds for both (the first ones also pay for cold caches, page faults and
+  // the allocator settling: at 1k nodes the best of 15 was still ~10 % above the best of 50).
+  const int repeats = n >= 20000 ? 1 : n > 1000 ? 20 : 100;
   planning::Roadmap full;
   const double with_sampling = timeMs([&] { full = planning::buildMmPrm(ctx, params); }, repeats);
+  // Only connectNodes is timed: the node copy it starts from is made, and the previous result
+  // freed, outside the timing (as OMPL's states are allocated and its planner destroyed
+  // outside its timing).
+  auto timedConnect = [&](int threads, bool wall, planning::Roadmap* keep) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int rep = 0; rep < repeats; ++rep) {
+      planning::Roadmap r;
+      r.radius = full.radius;
+      r.nodes = full.nodes;
+      auto connect = [&] { planning::connectNodes(ctx, r, 0, threads); };
+      best = std::min(best, wall ? wallMs(connect, 1) : timeMs(connect, 1));
+      if (keep != nullptr && rep + 1 == repeats) *keep = std::move(r);
+    }
+    return best;
+  };
   planning::Roadmap ours;
-  const double ours_ms = timeMs(
-      [&] {
-        ours = planning::Roadmap{};
-        ours.radius = full.radius;
-        ours.nodes = full.nodes;
-        planning::connectNodes(ctx, ours, 0, 1);
-      },
-      repeats);
+  const double ours_ms = timedConnect(1, false, &ours);
   // What a user gets by default: our two validation threads against OMPL's single-threaded
   // PRM::addMilestone loop, both in wall-clock time.
-  const double ours_wall_2t = wallMs(
-      [&] {
-        planning::Roadmap r2;
-        r2.radius = full.radius;
-        r2.nodes = full.nodes;
-        planning::connectNodes(ctx, r2, 0, 2);
-      },
-      repeats);
+  const double ours_wall_2t = timedConnect(2, true, nullptr);
   const OmplBuild peer = omplBuild(ctx, full, airBox(ctx, params), repeats);
   // Built once with the validator (with the map), outside both timings: reported here.
   const double clearance_ms =
