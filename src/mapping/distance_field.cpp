@@ -102,6 +102,16 @@ double DistanceField::voxelDistance(const core::Vec3& p) const {
   return dist_[index(i, j, k)];
 }
 
+double DistanceField::clearBall(const core::Vec3& p, double radius) const {
+  int i, j, k;
+  if (dist_.empty() || !cellOf(p, i, j, k)) return -1.0;
+  // q within the ball: EDT(c_q) >= EDT(c) - |c_q - c| >= EDT(c) - |q - p| - |p - c| - sqrt(3)/2
+  // res, and distance(q) = EDT(c_q) - sqrt(3) res >= radius.
+  const core::Vec3 centre =
+      origin_ + (core::Vec3(i, j, k) + core::Vec3::Constant(0.5)) * resolution_;
+  return dist_[index(i, j, k)] - radius - 1.5 * std::sqrt(3.0) * resolution_ - (p - centre).norm();
+}
+
 double DistanceField::distance(const core::Vec3& p) const {
   const double d = voxelDistance(p);
   return std::max(0.0, d - std::sqrt(3.0) * resolution_);

@@ -42,6 +42,13 @@ class DistanceField {
   double distance(const core::Vec3& p) const;
   /// Distance between p's voxel centre and the nearest occupied voxel centre (the raw EDT).
   double voxelDistance(const core::Vec3& p) const;
+  /// The radius of a ball around p inside which distance() >= `radius` at every point, so
+  /// that every sample of a sphere trace there passes: voxelDistance(p) - radius - 1.5 sqrt(3)
+  /// res - |p - c|, c the centre of p's voxel (the EDT is 1-Lipschitz between voxel centres,
+  /// and a point lies within sqrt(3)/2 res of its voxel's centre). Never smaller than
+  /// distance(p) - radius - sqrt(3) res, the bound through distance() alone; negative where
+  /// there is no such ball, -1 outside the bounds.
+  double clearBall(const core::Vec3& p, double radius) const;
   /// True when a sphere of `radius` swept from a to b stays clear of every occupied voxel
   /// (sphere tracing on distance(); steps of at least res/4). Cost: a segment through open
   /// space is usually decided by blocksClear() in ~10 reads of a small cached array; only

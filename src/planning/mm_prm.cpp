@@ -102,21 +102,15 @@ struct PairCosts {
 // What every pair of a node needs about its flight end, computed once per node.
 struct FlightEnd {
   core::Vec3 point;         // airPoint(): the node, or the take-off point above it
-  float clearance = 0;      // DistanceField::distance at `point`
+  double ball = -1;         // DistanceField::clearBall(point, UAS radius), less 1 µm (rounding)
   bool in_bounds = false;   // `point` inside the distance field's bounds
   double up = 0, down = 0;  // C_f of the vertical leg node -> point and point -> node
 };
 
-// Slack of the clearance certificates: the UAS radius, the field's sqrt(3) res under-report,
-// and the float rounding of the stored clearances.
-double certificateSlack(const MmPrmContext& ctx) {
-  return ctx.air->radius() + std::sqrt(3.0) * ctx.air->field().resolution() + 1e-4;
-}
-
 FlightEnd flightEnd(const MmPrmContext& ctx, const RoadmapNode& n) {
   FlightEnd f;
   f.point = airPoint(ctx, n);
-  f.clearance = static_cast<float>(ctx.air->field().distance(f.point));
+  f.ball = ctx.air->field().clearBall(f.point, ctx.air->radius()) - 1e-6;
   f.in_bounds = ctx.air->field().bounds().contains(f.point);
   f.up = ctx.energy->flyingEdgeCost(n.position, f.point);
   f.down = ctx.energy->flyingEdgeCost(f.point, n.position);
@@ -163,19 +157,17 @@ double insideUpTo(const core::Aabb& box, const core::Vec3& from, const core::Vec
 }
 
 // AirMotionValidator::motionValid(ea.point, eb.point) (symmetric), answered without tracing
-// when certificates at the two ends cover the whole segment: each end's clearance ball (between
-// two points inside the field, DistanceField::distance falls by at most their distance +
-// sqrt(3) res, so it stays >= the UAS radius within clearance - slack of the end) and each
-// end's SphereClearance box (distance >= radius everywhere inside it). Each certifies an interval
-// of the segment from its end; when the intervals from the two ends meet, every point
+// when certificates at the two ends cover the whole segment: each end's clear ball
+// (DistanceField::clearBall; the segment between two points of the bounds stays inside them)
+// and each end's SphereClearance box (distance >= radius everywhere inside it). Each certifies an
+// interval of the segment from its end; when the intervals from the two ends meet, every point
 // segmentClear could sample passes. Same answers as the trace (the OMPL benchmark checks the
 // edge sets are identical); in open space the balls decide, along walls the boxes.
-bool flightClear(const MmPrmContext& ctx, double slack, BoxCache& boxes, std::uint32_t i,
-                 std::uint32_t j, const FlightEnd& ea, const FlightEnd& eb, double len) {
+bool flightClear(const MmPrmContext& ctx, BoxCache& boxes, std::uint32_t i, std::uint32_t j,
+                 const FlightEnd& ea, const FlightEnd& eb, double len) {
   if (ea.in_bounds && eb.in_bounds && len > 0.0) {
-    // Metres certified from each end (none where the clearance is below the slack).
-    double from_a = std::max(0.0, ea.clearance - slack),
-           from_b = std::max(0.0, eb.clearance - slack);
+    // Metres certified from each end by its clear ball.
+    double from_a = std::max(0.0, ea.ball), from_b = std::max(0.0, eb.ball);
     if (from_a + from_b >= len) return true;
     // The box of the end nearer an obstacle first: its ball certifies less, and along a wall
     // its box stretches farther (measured in warehouse: builds 2-5 % faster than a's first).
@@ -186,7 +178,7 @@ bool flightClear(const MmPrmContext& ctx, double slack, BoxCache& boxes, std::ui
     }
     auto boxA = [&] { from_a = std::max(from_a, len * insideUpTo(boxes(i), ea.point, step)); };
     auto boxB = [&] { from_b = std::max(from_b, len * insideUpTo(boxes(j), eb.point, -step)); };
-    const bool a_first = ea.clearance <= eb.clearance;
+    const bool a_first = ea.ball <= eb.ball;
     a_first ? boxA() : boxB();
     if (from_a + from_b < len) a_first ? boxB() : boxA();
     if (from_a + from_b >= len) return true;
@@ -206,7 +198,7 @@ bool flightClear(const MmPrmContext& ctx, double slack, BoxCache& boxes, std::ui
 
 // Both directions' costs of the pair; false when neither mode is valid. The flight costs are
 // flightEnergy()'s sums in the same order, so they equal flightCost() bit for bit.
-bool pairCosts(const MmPrmContext& ctx, double slack, BoxCache& boxes, const Roadmap& r,
+bool pairCosts(const MmPrmContext& ctx, BoxCache& boxes, const Roadmap& r,
                const std::vector<FlightEnd>& ends, std::uint32_t i, std::uint32_t j,
                PairCosts& out) {
   const RoadmapNode& a = r.nodes[i];
@@ -224,7 +216,7 @@ bool pairCosts(const MmPrmContext& ctx, double slack, BoxCache& boxes, const Roa
   if (can_fly) {
     const FlightEnd &ea = ends[i], &eb = ends[j];
     const double len = (eb.point - ea.point).norm();
-    if (flightClear(ctx, slack, boxes, i, j, ea, eb, len)) {
+    if (flightClear(ctx, boxes, i, j, ea, eb, len)) {
       const auto [ab, ba] = ctx.energy->flyingEdgeCostsBothWays(ea.point, eb.point, len);
       out.air_ij = static_cast<float>(ea.up + ab + eb.down);
       out.air_ji = static_cast<float>(eb.up + ba + ea.down);
@@ -331,7 +323,6 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
     for (std::size_t i = group_start[g]; i < group_start[g + 1]; ++i)
       owner[i] = static_cast<std::uint32_t>(g % static_cast<std::size_t>(threads));
   }
-  const double slack = certificateSlack(ctx);
   // Boxes reach R where a node has many neighbours to share its box with, R / 2 where it has
   // few (half the growth steps; measured best at about 11 and 55 neighbours per node).
   const double box_reach = std::clamp(neighbours / 40.0, 0.5, 1.0) * roadmap.radius;
@@ -389,8 +380,8 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
         ++owned;
         PairCosts c;
         for (std::size_t s = 0; s < k; ++s) {
-          if (pairCosts(ctx, slack, boxes, roadmap, ends, static_cast<std::uint32_t>(i),
-                        cand.id[pick[s]], c)) {
+          if (pairCosts(ctx, boxes, roadmap, ends, static_cast<std::uint32_t>(i), cand.id[pick[s]],
+                        c)) {
             out.push_back(c);
           }
         }

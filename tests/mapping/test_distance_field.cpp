@@ -102,6 +102,46 @@ TEST(DistanceField, BlockCertificateImpliesClearance) {
   EXPECT_GT(refused_but_clear, 0);
 }
 
+// clearBall(p, r): distance() >= r at every point within it (checked at random points and on
+// the ball's surface, around random points among random boxes), and never smaller than the
+// bound through distance() alone.
+TEST(DistanceField, ClearBallHoldsTheRadius) {
+  const core::Aabb area{{0, 0, 0}, {6, 5, 3}};
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> ux(0.0, 6.0), uy(0.0, 5.0), uz(0.0, 3.0), us(0.1, 0.8);
+  std::vector<world::Solid> solids;
+  for (int i = 0; i < 12; ++i)
+    solids.push_back(world::Solid::box({ux(rng), uy(rng), uz(rng)}, {us(rng), us(rng), us(rng)}));
+  const world::World w(area, 0.0, solids);
+  OccupancyMap map(0.05);
+  map.fillFromWorld(w, true);
+  const DistanceField f = DistanceField::fromMap(map, area);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int balls = 0, checked = 0, tight = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const Vec3 p(ux(rng), uy(rng), uz(rng));
+    const double radius = 0.05 + 0.5 * u01(rng);
+    const double ball = f.clearBall(p, radius);
+    if (f.distance(p) > 0.0) {  // distance() is clamped at 0 below sqrt(3) res of EDT
+      EXPECT_GE(ball, f.distance(p) - radius - std::sqrt(3.0) * 0.05 - 1e-12) << p.transpose();
+    }
+    if (ball <= 0.0) continue;
+    ++balls;
+    for (int s = 0; s < 40; ++s) {
+      const Vec3 dir = Vec3(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5).normalized();
+      const Vec3 q = p + (s < 20 ? ball : ball * std::cbrt(u01(rng))) * dir;
+      if (!area.contains(q)) continue;
+      ++checked;
+      const double d = f.distance(q);
+      EXPECT_GE(d, radius) << p.transpose() << " ball " << ball << " q " << q.transpose();
+      tight += d < radius + 0.1 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(balls, 500);
+  EXPECT_GT(checked, 10000);
+  EXPECT_GT(tight, 100);  // the surfaces come close to the limit
+}
+
 TEST(DistanceField, UnknownSpaceCanBlock) {
   OccupancyMap map(0.1);
   PointCloud pts{{1.0f, 0.05f, 0.05f}};
