@@ -20,6 +20,24 @@ double boxDistance(const Vec3& p, const Vec3& lo, const Vec3& hi) {
   return (p.cwiseMax(lo).cwiseMin(hi) - p).norm();
 }
 
+// 12 random boxes in `area` on a ground plane, at 5 cm (draws from `rng`, in order: braces).
+DistanceField randomBoxesField(const core::Aabb& area, std::mt19937& rng) {
+  const core::Vec3 span = area.size();
+  std::uniform_real_distribution<double> ux(0.0, span.x()), uy(0.0, span.y()), uz(0.0, span.z()),
+      us(0.1, 0.8);
+  std::vector<world::Solid> solids;
+  for (int i = 0; i < 12; ++i) {
+    solids.push_back(
+        world::Solid::box(area.min + Vec3{ux(rng), uy(rng), uz(rng)}, {us(rng), us(rng), us(rng)}));
+  }
+  const world::World w(area, 0.0, solids);
+  OccupancyMap map(0.05);
+  map.fillFromWorld(w, true);
+  return DistanceField::fromMap(map, area);
+}
+
+const core::Aabb kArea{{0, 0, 0}, {6, 5, 3}};
+
 TEST(DistanceField, BoundsAnalyticDistanceToABox) {
   const core::Aabb area{{0, 0, 0}, {4, 4, 3}};
   const Vec3 lo(1.5, 1.5, 0.5), hi(2.5, 2.0, 1.5);
@@ -67,16 +85,9 @@ TEST(DistanceField, SweptSphereSegments) {
 // checked against dense sampling (1 mm) on random segments among random boxes, in all
 // directions and lengths, including segments that graze the boxes and the ground layer.
 TEST(DistanceField, BlockCertificateImpliesClearance) {
-  const core::Aabb area{{0, 0, 0}, {6, 5, 3}};
+  const core::Aabb area = kArea;
   std::mt19937 rng(7);
-  std::uniform_real_distribution<double> ux(0.0, 6.0), uy(0.0, 5.0), uz(0.0, 3.0), us(0.1, 0.8);
-  std::vector<world::Solid> solids;
-  for (int i = 0; i < 12; ++i)
-    solids.push_back(world::Solid::box({ux(rng), uy(rng), uz(rng)}, {us(rng), us(rng), us(rng)}));
-  const world::World w(area, 0.0, solids);
-  OccupancyMap map(0.05);
-  map.fillFromWorld(w, true);
-  const DistanceField f = DistanceField::fromMap(map, area);
+  const DistanceField f = randomBoxesField(area, rng);
   std::uniform_real_distribution<double> u01(0.0, 1.0), ulen(0.0, 2.0);
   int certified = 0, refused_but_clear = 0;
   for (int k = 0; k < 4000; ++k) {
@@ -106,17 +117,10 @@ TEST(DistanceField, BlockCertificateImpliesClearance) {
 // the ball's surface, around random points among random boxes), and never smaller than the
 // bound through distance() alone.
 TEST(DistanceField, ClearBallHoldsTheRadius) {
-  const core::Aabb area{{0, 0, 0}, {6, 5, 3}};
+  const core::Aabb area = kArea;
   std::mt19937 rng(3);
-  std::uniform_real_distribution<double> ux(0.0, 6.0), uy(0.0, 5.0), uz(0.0, 3.0), us(0.1, 0.8);
-  std::vector<world::Solid> solids;
-  for (int i = 0; i < 12; ++i)
-    solids.push_back(world::Solid::box({ux(rng), uy(rng), uz(rng)}, {us(rng), us(rng), us(rng)}));
-  const world::World w(area, 0.0, solids);
-  OccupancyMap map(0.05);
-  map.fillFromWorld(w, true);
-  const DistanceField f = DistanceField::fromMap(map, area);
-  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const DistanceField f = randomBoxesField(area, rng);
+  std::uniform_real_distribution<double> u01(0.0, 1.0), ux(0.0, 6.0), uy(0.0, 5.0), uz(0.0, 3.0);
   int balls = 0, checked = 0, tight = 0;
   for (int k = 0; k < 3000; ++k) {
     const Vec3 p(ux(rng), uy(rng), uz(rng));
