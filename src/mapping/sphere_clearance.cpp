@@ -143,13 +143,10 @@ bool SphereClearance::anyBlockedIn(int i0, int j0, int k0, int i1, int j1, int k
   if (std::int64_t{size[0]} * size[1] * size[2] >= 65536) {
     // The count could wrap to 0: halve the longest side.
     const int d = size[0] >= size[1] && size[0] >= size[2] ? 0 : size[1] >= size[2] ? 1 : 2;
-    int lo[3] = {i0, j0, k0}, hi[3] = {i1, j1, k1};
-    const int mid = lo[d] + size[d] / 2;
-    hi[d] = mid;
-    if (anyBlockedIn(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2])) return true;
-    lo[d] = mid;
-    hi[d] = d == 0 ? i1 : d == 1 ? j1 : k1;
-    return anyBlockedIn(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+    int first_hi[3] = {i1, j1, k1}, second_lo[3] = {i0, j0, k0};
+    first_hi[d] = second_lo[d] = second_lo[d] + size[d] / 2;
+    return anyBlockedIn(i0, j0, k0, first_hi[0], first_hi[1], first_hi[2]) ||
+           anyBlockedIn(second_lo[0], second_lo[1], second_lo[2], i1, j1, k1);
   }
   // Exact: the true count is below 2^16, so it is its own residue.
   const auto count = static_cast<std::uint16_t>(

@@ -1,16 +1,16 @@
 #pragma once
-// Certificates that a sphere of one fixed radius is clear, precomputed from a DistanceField:
-// which voxels clear it (a bitmap in 4×4×4 bricks, one 64-bit word per block of the field)
-// and which blocks do (a summed-volume table over the block grid). They say "clear" for a
-// segment or a box from a few cached reads where DistanceField::segmentClear traces through
-// the full field (a read per step, each waiting for the last); "false" means "unknown" and
-// the caller traces. Each "clear" implies the trace passes, so answers never change.
+// Certificates for a sphere of one fixed radius, precomputed from a DistanceField: which
+// voxels clear it and which block it (two bitmaps in 4×4×4 bricks, one 64-bit word per block
+// of the field each) and which blocks clear (a summed-volume table over the block grid). They
+// decide a segment or a box from a few cached reads where DistanceField::segmentClear traces
+// through the full field (a read per step, each waiting for the last); where they cannot, the
+// caller traces. Each "clear" implies the trace passes and each "blocked" that it fails, so
+// answers never change.
 //
-// Memory and build: bricks are 1/32 of the field's bytes (440 KB for cast_arena's 10 × 10 ×
-// 4 m at 5 cm, which stays in L2 where the 13 MB field does not); the table 1/16. Built in
-// one pass, reading voxels only in blocks near obstacles: 1.4 ms for cast_arena, 6 ms for
-// warehouse (53 MB field), against 62 ms and 300 ms for the distance field itself
-// (DistanceField::fromMap, measured on this 2-core VM).
+// Memory and build: each bitmap is 1/32 of the field's bytes (440 KB for cast_arena's 10 × 10
+// × 4 m at 5 cm), the table 1/128. Built in one pass, reading voxels only in blocks near
+// obstacles: 2 ms for cast_arena, 9 ms for warehouse (53 MB field), as measured by
+// `morphnav bench mmprm` (sphere_clearance_build_ms) on this 2-core VM.
 
 #include <cstdint>
 #include <vector>
@@ -42,13 +42,11 @@ class SphereClearance {
   /// past such a point, so the trace stops at or before it. kUnknown otherwise, and where the
   /// segment passes within 1e-6 voxels of a voxel edge or corner, or ends within 1 µm of the
   /// field's bounds: a rounded sample could fall outside the traversed voxels there. Cost:
-  /// one bit test per voxel crossed, in a bitmap that stays cached, and one field read per
-  /// voxel that does not clear (until the first that blocks). On the full roadmap, segments
-  /// near obstacles that the block test cannot decide: ~230 ns against ~290 ns for the trace
-  /// in cast_arena, ~240 against ~510 ns in warehouse for the clear ones (measured
-  /// standalone); blocked ones mostly stop at their first voxel inside an obstacle's
-  /// clearance, where the trace creeps in steps of res / 4. The MM-PRM builder runs it only on
-  /// the part of a segment its end certificates leave open.
+  /// one bit test per voxel crossed, and one more in the blocking bitmap per voxel that does
+  /// not clear (until the first that blocks). Segments that only graze an obstacle's
+  /// clearance stay kUnknown: in the MM-PRM builder about 85 % of the blocked pairs, which it
+  /// then traces. The builder runs it only on the part of a segment its end certificates
+  /// leave open.
   Verdict voxelsVerdict(const core::Vec3& a, const core::Vec3& b) const;
   /// voxelsVerdict(a, b) == kClear.
   bool voxelsClear(const core::Vec3& a, const core::Vec3& b) const {

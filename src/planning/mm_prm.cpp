@@ -59,7 +59,6 @@ struct CandidateCollector {
   GroupCandidates* out;
   double worstDist() const { return radius; }
   bool full() const { return true; }
-  std::size_t size() const { return out->id.size(); }
   bool addPoint(double dist, std::uint32_t j) {
     if (dist < radius && (j < first_new || j >= group_end)) out->push(cloud->pts[j], j);
     return true;
@@ -358,7 +357,7 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
         const auto& p = cloud.pts[i];
         const std::size_t c0 = i - lo + 1;
         // nanoflann's L2_Simple metric and test, term by term; the distances without branches
-        // (the compiler vectorises this loop), then the selection (a quarter of the
+        // (the compiler vectorises this loop), then the selection (one in six to one in twelve
         // candidates pass, unpredictably) without branches either.
         for (std::size_t c = c0; c < m; ++c) {
           const double dx = p[0] - cand.x[c], dy = p[1] - cand.y[c], dz = p[2] - cand.z[c];

@@ -388,7 +388,6 @@ TEST(SphereClearance, VoxelVerdictsAgreeWithTheTrace) {
     const double radius = sc.radius();
     const bool traced = f.traceClear(a, b, radius) && f.traceClear(b, a, radius);
     const SphereClearance::Verdict verdict = sc.voxelsVerdict(a, b);
-    EXPECT_EQ(sc.voxelsClear(a, b), verdict == SphereClearance::Verdict::kClear);
     if (verdict == SphereClearance::Verdict::kClear) {
       ++certified;
       EXPECT_TRUE(f.traceClear(a, b, radius)) << a.transpose() << " -> " << b.transpose();
