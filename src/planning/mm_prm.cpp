@@ -277,9 +277,9 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
   const std::size_t n = roadmap.nodes.size();
   if (first_new >= n) return;
   const NodeCloud cloud(roadmap.nodes);
-  // Leaves of 32: the group queries below are wide, so fewer, fuller leaves (measured).
-  KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(32));
-  tree.buildIndex();
+  // Leaves of 32: the group queries below are wide, so fewer, fuller leaves (measured). The
+  // constructor builds the index (a second buildIndex() would build it again).
+  const KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(32));
   const double r2 = roadmap.radius * roadmap.radius;
   std::vector<FlightEnd> ends(n);
   for (std::size_t i = 0; i < n; ++i)
