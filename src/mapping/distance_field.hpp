@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/geometry.hpp"
+#include "core/huge_page_allocator.hpp"
 #include "mapping/occupancy_map.hpp"
 #include "world/world.hpp"
 
@@ -75,7 +76,7 @@ class DistanceField {
   core::Aabb bounds_;
   core::Vec3 origin_ = core::Vec3::Zero();  // corner of voxel (0, 0, 0)
   int nx_ = 0, ny_ = 0, nz_ = 0;
-  std::vector<float> dist_;  // metres, voxel centre to nearest occupied voxel centre
+  core::LargeVector<float> dist_;  // metres, voxel centre to nearest occupied voxel centre
   // Minimum of dist_ over each kBlock^3 block: segments through open space are certified
   // block by block instead of traced (the block grid is 1/64 of the field, so it stays cached).
   static constexpr int kBlock = 4;
