@@ -111,8 +111,11 @@ FlightEnd flightEnd(const MmPrmContext& ctx, const RoadmapNode& n) {
   f.point = airPoint(ctx, n);
   f.ball = ctx.air->field().clearBall(f.point, ctx.air->radius()) - 1e-6;
   f.in_bounds = ctx.air->field().bounds().contains(f.point);
-  f.up = ctx.energy->flyingEdgeCost(n.position, f.point);
-  f.down = ctx.energy->flyingEdgeCost(f.point, n.position);
+  // An air node is its own flight end: no vertical legs (flyingEdgeCost(p, p) is 0 exactly).
+  if (n.kind != NodeKind::kAir) {
+    f.up = ctx.energy->flyingEdgeCost(n.position, f.point);
+    f.down = ctx.energy->flyingEdgeCost(f.point, n.position);
+  }
   return f;
 }
 
@@ -277,9 +280,9 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
   const std::size_t n = roadmap.nodes.size();
   if (first_new >= n) return;
   const NodeCloud cloud(roadmap.nodes);
-  // Leaves of 32: the group queries below are wide, so fewer, fuller leaves (measured). The
+  // Leaves of 64: the group queries below are wide, so fewer, fuller leaves (measured). The
   // constructor builds the index (a second buildIndex() would build it again).
-  const KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(32));
+  const KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(64));
   const double r2 = roadmap.radius * roadmap.radius;
   std::vector<FlightEnd> ends(n);
   for (std::size_t i = 0; i < n; ++i)
@@ -288,6 +291,8 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
   //    The pairs of node i are contiguous in its thread's list: [span[i].first, span[i].second).
   threads = std::max(1, threads);
   std::vector<core::LargeVector<PairCosts>> pairs(static_cast<std::size_t>(threads));
+  // Each thread's count of the new edges per node and mode (ground, air), for the CSR below.
+  std::vector<std::vector<std::array<std::uint32_t, 2>>> degree(static_cast<std::size_t>(threads));
   std::vector<std::pair<std::uint32_t, std::uint32_t>> span(n, {0, 0});
   // Neighbours come group by group: up to kGroup consecutive new nodes (spatially compact
   // after the Z-order sort) share one k-d query of radius R + their spread around the
@@ -331,6 +336,8 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
     std::vector<std::uint32_t> pick;
     BoxCache boxes(ctx, ends, box_reach);
     auto& out = pairs[static_cast<std::size_t>(t)];
+    auto& deg = degree[static_cast<std::size_t>(t)];
+    deg.assign(n, {0, 0});
     std::size_t owned = 0;  // nodes whose pairs are in `out`
     for (std::size_t g = static_cast<std::size_t>(t); g < groups;
          g += static_cast<std::size_t>(threads)) {
@@ -382,6 +389,11 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
           if (pairCosts(ctx, boxes, roadmap, ends, static_cast<std::uint32_t>(i), cand.id[pick[s]],
                         c)) {
             out.push_back(c);
+            const std::uint32_t ground = std::isfinite(c.ground_ij), air = std::isfinite(c.air_ij);
+            deg[i][0] += ground;
+            deg[c.j][0] += ground;
+            deg[i][1] += air;
+            deg[c.j][1] += air;
           }
         }
         span[i].second = static_cast<std::uint32_t>(out.size());
@@ -409,18 +421,9 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
     offsets.assign(n + 1, 0);
     for (std::size_t i = 0; i < n; ++i)
       offsets[i + 1] = static_cast<std::uint32_t>(old.degree(i));
-  }
-  for (std::size_t i = first_new; i < n; ++i) {
-    const auto [b, e] = pairsOf(i);
-    for (const PairCosts* p = b; p != e; ++p) {
-      if (std::isfinite(p->ground_ij)) {
-        ++modes[0].offsets[i + 1];
-        ++modes[0].offsets[p->j + 1];
-      }
-      if (std::isfinite(p->air_ij)) {
-        ++modes[1].offsets[i + 1];
-        ++modes[1].offsets[p->j + 1];
-      }
+    for (const auto& deg : degree) {
+      for (std::size_t i = 0; i < n; ++i)
+        offsets[i + 1] += deg[i][static_cast<std::size_t>(m)];
     }
   }
   std::vector<std::uint32_t> cursor[2];
