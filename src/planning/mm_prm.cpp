@@ -201,11 +201,31 @@ bool flightClear(const MmPrmContext& ctx, BoxCache& boxes, std::uint32_t i, std:
 // Both directions' costs of the pair; false when neither mode is valid. The flight costs are
 // flightEnergy()'s sums in the same order, so they equal flightCost() bit for bit.
 bool pairCosts(const MmPrmContext& ctx, BoxCache& boxes, const Roadmap& r,
-               const std::vector<FlightEnd>& ends, std::uint32_t i, std::uint32_t j,
-               PairCosts& out) {
+               const std::vector<FlightEnd>& ends, std::uint32_t i, std::uint32_t j, PairCosts& out,
+               bool lazy) {
   const RoadmapNode& a = r.nodes[i];
   const RoadmapNode& b = r.nodes[j];
   out.j = j;
+  if (lazy) {
+    // The costs driveCost() and flightCost() give a valid motion, bit for bit.
+    const bool can_drive =
+        a.kind == NodeKind::kGround && b.kind == NodeKind::kGround && a.surface == b.surface;
+    out.ground_ij = can_drive
+                        ? static_cast<float>(ctx.energy->groundEdgeCost(a.position, b.position))
+                        : kNoEdge;
+    out.ground_ji = can_drive
+                        ? static_cast<float>(ctx.energy->groundEdgeCost(b.position, a.position))
+                        : kNoEdge;
+    out.air_ij = out.air_ji = kNoEdge;
+    if ((a.kind == NodeKind::kAir || a.landing) && (b.kind == NodeKind::kAir || b.landing)) {
+      const FlightEnd &ea = ends[i], &eb = ends[j];
+      const double len = (eb.point - ea.point).norm();
+      const auto [ab, ba] = ctx.energy->flyingEdgeCostsBothWays(ea.point, eb.point, len);
+      out.air_ij = static_cast<float>(ea.up + ab + eb.down);
+      out.air_ji = static_cast<float>(eb.up + ba + ea.down);
+    }
+    return can_drive || std::isfinite(out.air_ij);
+  }
   out.ground_ij = driveCost(ctx, a, b);
   // GroundMotionValidator::motionValid is symmetric: the way back needs its cost, not a check.
   out.ground_ji = std::isfinite(out.ground_ij)
@@ -276,7 +296,8 @@ RoadmapNode classifyPoint(const MmPrmContext& ctx, const core::Vec3& p) {
   return n;
 }
 
-void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_new, int threads) {
+void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_new, int threads,
+                  bool lazy) {
   const std::size_t n = roadmap.nodes.size();
   if (first_new >= n) return;
   const NodeCloud cloud(roadmap.nodes);
@@ -387,7 +408,7 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
         PairCosts c;
         for (std::size_t s = 0; s < k; ++s) {
           if (pairCosts(ctx, boxes, roadmap, ends, static_cast<std::uint32_t>(i), cand.id[pick[s]],
-                        c)) {
+                        c, lazy)) {
             out.push_back(c);
             const std::uint32_t ground = std::isfinite(c.ground_ij), air = std::isfinite(c.air_ij);
             deg[i][0] += ground;
@@ -439,6 +460,15 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
       if (d > 0) std::copy(old.begin(i), old.begin(i) + d, modes[m].edges.data() + offsets[i]);
       cursor[m][i] = offsets[i] + static_cast<std::uint32_t>(d);
     }
+    // Lazy flags: the old edges keep theirs, the new ones are unchecked in a lazy build.
+    if (lazy || !old.unchecked.empty()) {
+      auto& flags = modes[m].unchecked;
+      flags.assign(modes[m].edges.size(), lazy ? 1 : 0);
+      for (std::size_t i = 0; i < n && !old.unchecked.empty(); ++i) {
+        std::copy_n(old.unchecked.begin() + old.offsets[i], old.degree(i),
+                    flags.begin() + offsets[i]);
+      }
+    }
   }
   Roadmap::ModeEdge* ground = modes[0].edges.data();
   Roadmap::ModeEdge* air = modes[1].edges.data();
@@ -457,6 +487,47 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
     }
   }
   roadmap.setAdjacency(std::move(modes[0]), std::move(modes[1]));
+}
+
+std::size_t validatePathEdges(const MmPrmContext& ctx, Roadmap& roadmap,
+                              const std::vector<std::pair<std::uint32_t, bool>>& states) {
+  std::size_t invalid = 0;
+  for (std::size_t k = 0; k + 1 < states.size(); ++k) {
+    const auto [u, air] = states[k];
+    const std::uint32_t v = states[k + 1].first;
+    if (u == v || u >= roadmap.size() || v >= roadmap.size()) continue;  // a morph, or the query
+    const Roadmap::ModeAdjacency& m = roadmap.adjacency(air);
+    for (std::size_t e = m.offsets[u]; e < m.offsets[u] + m.degree(u); ++e) {
+      if (m.edges[e].to != v) continue;
+      if (m.isUnchecked(e)) {
+        const RoadmapNode &a = roadmap.nodes[u], &b = roadmap.nodes[v];
+        const bool valid = std::isfinite(air ? flightCost(ctx, a, b) : driveCost(ctx, a, b));
+        roadmap.setChecked(air, u, v, valid);
+        invalid += valid ? 0 : 1;
+      }
+      break;
+    }
+  }
+  return invalid;
+}
+
+std::size_t validateAllEdges(const MmPrmContext& ctx, Roadmap& roadmap) {
+  std::size_t validated = 0;
+  for (const bool air : {false, true}) {
+    for (std::uint32_t u = 0; u < roadmap.size(); ++u) {
+      const Roadmap::ModeAdjacency& m = roadmap.adjacency(air);
+      for (std::size_t e = m.offsets[u]; e < m.offsets[u] + m.degree(u); ++e) {
+        const std::uint32_t v = m.edges[e].to;
+        if (v < u || !m.isUnchecked(e)) continue;  // each pair once, from its lower node
+        const RoadmapNode &a = roadmap.nodes[u], &b = roadmap.nodes[v];
+        roadmap.setChecked(air, u, v,
+                           std::isfinite(air ? flightCost(ctx, a, b) : driveCost(ctx, a, b)));
+        ++validated;
+      }
+    }
+  }
+  roadmap.dropInvalidEdges();
+  return validated;
 }
 
 namespace {
@@ -553,12 +624,14 @@ Roadmap buildMmPrm(const MmPrmContext& ctx, const MmPrmParams& params) {
   sampleGround(ctx, ctx.bounds, params.ground_nodes, rng, r.nodes);
   sampleAir(ctx, params, ctx.bounds, params.air_nodes, rng, r.nodes);
   sortSpatially(ctx.bounds, r.nodes);
-  connectNodes(ctx, r, 0, params.threads);
+  connectNodes(ctx, r, 0, params.threads, params.lazy_edges);
   return r;
 }
 
 std::size_t repairRoadmap(const MmPrmContext& ctx, Roadmap& roadmap, const core::Aabb& changed,
                           const MmPrmParams& params) {
+  // The edge lists below carry no lazy flags: an unchecked edge would come out as validated.
+  validateAllEdges(ctx, roadmap);
   const std::size_t n = roadmap.nodes.size();
   // 1. Nodes inside the region: still valid?
   std::vector<std::int64_t> new_index(n, -1);
@@ -618,7 +691,7 @@ std::size_t repairRoadmap(const MmPrmContext& ctx, Roadmap& roadmap, const core:
                out.nodes);
   sampleAir(ctx, params, changed, static_cast<int>(std::lround(params.air_nodes * volume_share)),
             rng, out.nodes);
-  connectNodes(ctx, out, first_new, params.threads);
+  connectNodes(ctx, out, first_new, params.threads, params.lazy_edges);
   roadmap = std::move(out);
   return roadmap.nodes.size() - first_new;
 }

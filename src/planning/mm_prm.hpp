@@ -27,6 +27,11 @@ struct MmPrmParams {
   /// ALT landmarks for the query heuristic (planning/landmarks.hpp): one Dijkstra each at
   /// build time; 0 disables them. 16 keeps every cast_arena query at 5k nodes under 0.5 ms.
   int landmarks = 16;
+  /// Lazy PRM (Bohlin & Kavraki 2000): the build stores every neighbour pair's costs without
+  /// validating its motion; a query validates only the edges of the paths it finds, drops the
+  /// invalid ones and searches again (planMultiModalLazy). Same plans as the eager roadmap;
+  /// pays for a few queries on a fresh roadmap, while an eager one pays off over many.
+  bool lazy_edges = false;
 };
 
 /// What the roadmap needs to know about the world and the robot.
@@ -54,12 +59,26 @@ RoadmapNode classifyPoint(const MmPrmContext& ctx, const core::Vec3& p);
 Roadmap buildMmPrm(const MmPrmContext& ctx, const MmPrmParams& params);
 
 /// Connects nodes [first_new, size) to every node within the radius (both directions),
-/// keeping existing edges. Used by the builder and by repair().
-void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_new, int threads);
+/// keeping existing edges. Used by the builder and by repair(). `lazy`: the new edges get
+/// their costs but no motion check (marked unchecked; see MmPrmParams::lazy_edges).
+void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_new, int threads,
+                  bool lazy = false);
+
+/// Lazy roadmaps: validates the unchecked roadmap edges between consecutive states of a
+/// path ((node, air) pairs; a node >= roadmap.size() is a query's start or goal, whose edges
+/// are validated when the query connects them). Returns how many were invalid (0: the path
+/// holds).
+std::size_t validatePathEdges(const MmPrmContext& ctx, Roadmap& roadmap,
+                              const std::vector<std::pair<std::uint32_t, bool>>& states);
+/// Validates every unchecked edge and drops the invalid ones: the roadmap is then the eager
+/// one, array for array. Returns the number of pairs validated.
+std::size_t validateAllEdges(const MmPrmContext& ctx, Roadmap& roadmap);
 
 /// Repairs the roadmap where the map changed inside `changed`: drops nodes that became invalid,
 /// re-validates every edge whose segment's bounding box meets the region, samples new nodes
-/// there in proportion to its share of the world and connects them. Returns nodes resampled.
+/// there in proportion to its share of the world and connects them (lazily with
+/// params.lazy_edges; a lazy roadmap's unchecked edges are validated first). Returns nodes
+/// resampled.
 std::size_t repairRoadmap(const MmPrmContext& ctx, Roadmap& roadmap, const core::Aabb& changed,
                           const MmPrmParams& params);
 

@@ -107,4 +107,17 @@ MultiModalPlan planMultiModal(const Roadmap& roadmap, const MmPrmContext& ctx,
                               const MultiModalQuery& query, bool smooth = true,
                               const RoadmapLandmarks* landmarks = nullptr);
 
+/// The same on a lazy roadmap (MmPrmParams::lazy_edges), Lazy PRM's query loop (Bohlin &
+/// Kavraki 2000): search, validate the unchecked edges of the path found, and while any was
+/// invalid (now dropped from the roadmap) search again. The path that comes out is all valid
+/// and optimal on the validated roadmap: every edge the eager build keeps is in the lazy
+/// graph at the same cost, and the lazy graph only loses invalid ones. Landmarks built on the
+/// lazy graph stay admissible and consistent (its costs only rise as edges drop). On a roadmap
+/// without unchecked edges it is planMultiModal. `rounds` (optional) receives the number of
+/// searches run.
+MultiModalPlan planMultiModalLazy(Roadmap& roadmap, const MmPrmContext& ctx,
+                                  const MultiModalQuery& query, bool smooth = true,
+                                  const RoadmapLandmarks* landmarks = nullptr,
+                                  int* rounds = nullptr);
+
 }  // namespace morphnav::planning

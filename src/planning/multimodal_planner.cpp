@@ -36,7 +36,12 @@ double MultiModalPlanner::build() {
 }
 
 MultiModalPlan MultiModalPlanner::plan(const MultiModalQuery& query, bool smooth) const {
-  return planMultiModal(roadmap_, ctx_, query, smooth, &landmarks_);
+  return planMultiModalLazy(roadmap_, ctx_, query, smooth, &landmarks_);
+}
+
+void MultiModalPlanner::save(const std::filesystem::path& path) const {
+  validateAllEdges(ctx_, roadmap_);
+  roadmap_.save(path);
 }
 
 std::size_t MultiModalPlanner::repair(const core::Aabb& region) {

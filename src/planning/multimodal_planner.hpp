@@ -19,10 +19,14 @@ class MultiModalPlanner {
 
   /// Builds the roadmap (replacing any) and its landmarks. Returns the build time in ms.
   double build();
+  /// On a lazy roadmap (params.lazy_edges) this validates the edges the query needs, in
+  /// place: a cache of motion checks that never changes an answer, but no two plan() calls may
+  /// then run at once.
   MultiModalPlan plan(const MultiModalQuery& query, bool smooth = true) const;
   /// After the maps changed inside `region` (maps rebuilt/updated in place by the caller).
   std::size_t repair(const core::Aabb& region);
-  void save(const std::filesystem::path& path) const { roadmap_.save(path); }
+  /// Validates a lazy roadmap's remaining edges first (the file holds validated edges only).
+  void save(const std::filesystem::path& path) const;
   /// Loads a roadmap saved for the same world; throws RoadmapFileError.
   void load(const std::filesystem::path& path);
 
@@ -38,7 +42,7 @@ class MultiModalPlanner {
   AirMotionValidator air_;
   MmPrmContext ctx_;
   MmPrmParams params_;
-  Roadmap roadmap_;
+  mutable Roadmap roadmap_;     // mutable: a lazy roadmap's edge checks are filled in by plan()
   RoadmapLandmarks landmarks_;  // derived from roadmap_: rebuilt whenever it changes
 };
 

@@ -101,7 +101,7 @@ std::size_t Roadmap::countEdges(bool ground_mode) const {
   std::size_t n = 0;
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     for (const ModeEdge* e = m.begin(i); e != m.end(i); ++e)
-      n += e->to > i ? 1u : 0u;
+      n += e->to > i && e->cost != kNoEdge ? 1u : 0u;
   }
   return n;
 }
@@ -128,6 +128,54 @@ std::vector<RoadmapEdge> Roadmap::edgesOf(std::size_t i) const {
   return out;
 }
 
+std::size_t Roadmap::countUnchecked(bool ground_mode) const {
+  const ModeAdjacency& m = adjacency(!ground_mode);
+  if (m.unchecked.empty()) return 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    for (std::size_t e = m.offsets[i]; e < m.offsets[i] + m.degree(i); ++e)
+      n += m.unchecked[e] != 0 && m.edges[e].to > i ? 1u : 0u;
+  }
+  return n;
+}
+
+void Roadmap::setChecked(bool air, std::uint32_t i, std::uint32_t j, bool valid) {
+  ModeAdjacency& m = air ? air_ : ground_;
+  auto mark = [&](std::uint32_t from, std::uint32_t to) {
+    for (std::size_t e = m.offsets[from]; e < m.offsets[from] + m.degree(from); ++e) {
+      if (m.edges[e].to != to) continue;
+      if (!m.unchecked.empty()) m.unchecked[e] = 0;
+      if (!valid) m.edges[e].cost = kNoEdge;
+      return;
+    }
+  };
+  mark(i, j);
+  mark(j, i);
+}
+
+void Roadmap::dropInvalidEdges() {
+  for (ModeAdjacency* m : {&ground_, &air_}) {
+    std::size_t kept = 0;
+    bool any_unchecked = false;
+    std::uint32_t row_start = 0;
+    for (std::size_t i = 0; i + 1 < m->offsets.size(); ++i) {
+      const std::uint32_t row_end = m->offsets[i + 1];
+      for (std::uint32_t e = row_start; e < row_end; ++e) {
+        if (m->edges[e].cost == kNoEdge) continue;
+        if (!m->unchecked.empty()) {
+          m->unchecked[kept] = m->unchecked[e];
+          any_unchecked = any_unchecked || m->unchecked[e] != 0;
+        }
+        m->edges[kept++] = m->edges[e];
+      }
+      row_start = row_end;
+      m->offsets[i + 1] = static_cast<std::uint32_t>(kept);
+    }
+    m->edges.resize(kept);
+    m->unchecked.resize(any_unchecked ? kept : 0);
+  }
+}
+
 void Roadmap::setEdges(std::vector<std::pair<std::uint32_t, RoadmapEdge>> directed) {
   std::sort(directed.begin(), directed.end(), [](const auto& a, const auto& b) {
     return a.first != b.first ? a.first < b.first : a.second.to < b.second.to;
@@ -136,6 +184,7 @@ void Roadmap::setEdges(std::vector<std::pair<std::uint32_t, RoadmapEdge>> direct
     ModeAdjacency& m = air ? air_ : ground_;
     m.offsets.assign(nodes.size() + 1, 0);
     m.edges.clear();
+    m.unchecked.clear();
     for (const auto& [from, e] : directed) {
       const float c = air ? e.air_cost : e.ground_cost;
       if (!std::isfinite(c)) continue;
@@ -152,12 +201,20 @@ void Roadmap::setAdjacency(ModeAdjacency ground, ModeAdjacency air) {
     if (m->offsets.size() != nodes.size() + 1 || m->offsets.back() != m->edges.size()) {
       throw std::invalid_argument("Roadmap::setAdjacency: offsets do not match nodes and edges");
     }
+    if (!m->unchecked.empty() && m->unchecked.size() != m->edges.size()) {
+      throw std::invalid_argument("Roadmap::setAdjacency: unchecked flags do not match the edges");
+    }
   }
   ground_ = std::move(ground);
   air_ = std::move(air);
 }
 
 void Roadmap::save(const std::filesystem::path& path) const {
+  const std::size_t unchecked = countUnchecked(true) + countUnchecked(false);
+  if (unchecked > 0) {
+    throw std::logic_error("Roadmap::save: " + std::to_string(unchecked) +
+                           " edges of this lazy roadmap are not validated yet (validateAllEdges)");
+  }
   std::ofstream out(path, std::ios::binary);
   if (!out) throw RoadmapFileError(path.string() + ": cannot write");
   // Nodes without edges yet (a partly built roadmap) are written with empty rows.

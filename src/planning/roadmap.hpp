@@ -57,6 +57,10 @@ class Roadmap {
   struct ModeAdjacency {
     std::vector<std::uint32_t> offsets{0};
     core::LargeVector<ModeEdge> edges;
+    /// Lazy roadmaps (MmPrmParams::lazy_edges): one flag per edge, 1 while the edge's motion
+    /// has not been validated. Empty when every edge is validated (eager roadmaps).
+    std::vector<std::uint8_t> unchecked;
+    bool isUnchecked(std::size_t edge) const { return !unchecked.empty() && unchecked[edge]; }
     std::size_t degree(std::size_t i) const {
       return i + 1 < offsets.size() ? offsets[i + 1] - offsets[i] : 0;
     }
@@ -66,8 +70,20 @@ class Roadmap {
 
   std::size_t size() const { return nodes.size(); }
   std::size_t countNodes(NodeKind kind) const;
-  /// Number of undirected neighbour pairs with a valid edge in that mode.
+  /// Number of undirected neighbour pairs with a valid edge in that mode (in a lazy roadmap:
+  /// valid or not validated yet).
   std::size_t countEdges(bool ground_mode) const;
+  /// Number of undirected pairs of that mode whose motion is not validated yet (lazy roadmaps).
+  std::size_t countUnchecked(bool ground_mode) const;
+  /// Whether a mode carries lazy flags (a lazy build's, until validateAllEdges()).
+  bool hasLazyFlags() const { return !ground_.unchecked.empty() || !air_.unchecked.empty(); }
+  /// Records the validation of the pair (i, j) in one mode, both directions: checked, and
+  /// when invalid, dropped from the searches (its costs become kNoEdge). No-op when the pair
+  /// has no edge in that mode.
+  void setChecked(bool air, std::uint32_t i, std::uint32_t j, bool valid);
+  /// Removes the edges setChecked() found invalid from the CSR arrays (keeping the order of
+  /// the rest), and the unchecked flags once none is set.
+  void dropInvalidEdges();
 
   /// The graph of one mode (the storage itself: no copy).
   const ModeAdjacency& adjacency(bool air) const { return air ? air_ : ground_; }
@@ -75,15 +91,18 @@ class Roadmap {
   /// pair is invalid in). O(degree log degree): for repair and inspection, not for searches.
   std::vector<RoadmapEdge> edgesOf(std::size_t i) const;
 
-  /// Builds both modes' CSR from directed (from, edge) pairs; sorts for determinism.
+  /// Builds both modes' CSR from directed (from, edge) pairs, all validated; sorts for
+  /// determinism.
   void setEdges(std::vector<std::pair<std::uint32_t, RoadmapEdge>> directed);
   /// Takes ready per-mode CSR arrays (offsets.size() == size() + 1, offsets.back() ==
-  /// edges.size(), targets < size()); throws std::invalid_argument otherwise.
+  /// edges.size(), targets < size(), `unchecked` empty or one per edge); throws
+  /// std::invalid_argument otherwise.
   void setAdjacency(ModeAdjacency ground, ModeAdjacency air);
 
   /// Binary file (magic "MNRM", little-endian). Version 2 stores the two modes' CSR arrays;
   /// version-1 files (one combined edge list) are still read. load() validates every field and
-  /// throws RoadmapFileError for truncated, corrupt or foreign files.
+  /// throws RoadmapFileError for truncated, corrupt or foreign files. save() refuses (throws
+  /// std::logic_error) a roadmap with edges not validated yet: validateAllEdges() first.
   void save(const std::filesystem::path& path) const;
   static Roadmap load(const std::filesystem::path& path);
   /// The same from a stream of `size` bytes; `name` is used in the messages.

@@ -1,6 +1,6 @@
 find_package(Boost REQUIRED COMPONENTS graph)
 morphnav_add_test(test_planning
-  SOURCES test_grid_astar.cpp test_grid_smoother_replan.cpp test_mmprm.cpp test_plan_refinement.cpp
+  SOURCES test_grid_astar.cpp test_grid_smoother_replan.cpp test_mmprm.cpp test_lazy_roadmap.cpp test_plan_refinement.cpp
   DEPS morphnav::planning Boost::graph)
 target_include_directories(test_planning PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 # The oracle comparison is its own executable: it runs dense lattice searches for a few seconds
