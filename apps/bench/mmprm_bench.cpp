@@ -304,6 +304,64 @@ BenchResult queryTime(const World& w, int from_goal, int to_goal, int n_total) {
   return b;
 }
 
+// A fresh roadmap's first query: lazy build (costs only) + Lazy PRM's query loop, against the
+// eager build + one search, on the same nodes, one thread each, no landmarks (a first query
+// would not pay for them).
+BenchResult lazyFirstQuery(const World& w, int from_goal, int to_goal, int n_total) {
+  planning::MmPrmParams params;
+  params.ground_nodes = n_total * 4 / 9;
+  params.air_nodes = n_total - params.ground_nodes;
+  params.threads = 1;
+  params.landmarks = 0;
+  const planning::MultiModalPlanner mm(w.scenario, w.maps, params);
+  const auto& ctx = mm.context();
+  planning::Roadmap sampled = planning::buildMmPrm(ctx, params);
+  planning::MultiModalQuery q;
+  q.start = from_goal < 0 ? w.scenario.start.position
+                          : w.scenario.goals.at(static_cast<std::size_t>(from_goal)).position;
+  q.goal = w.scenario.goals.at(static_cast<std::size_t>(to_goal)).position;
+  auto firstQuery = [&](bool lazy, planning::Roadmap& keep, planning::MultiModalPlan& plan,
+                        planning::MultiModalSearch& search) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int rep = 0; rep < 5; ++rep) {
+      planning::Roadmap r;
+      r.radius = sampled.radius;
+      r.nodes = sampled.nodes;
+      best = std::min(best, timeMs(
+                                [&] {
+                                  planning::connectNodes(ctx, r, 0, 1, lazy);
+                                  plan = planning::planMultiModalLazy(r, ctx, q, true, nullptr,
+                                                                      &search);
+                                },
+                                1));
+      if (rep == 4) keep = std::move(r);
+    }
+    return best;
+  };
+  planning::Roadmap lazy, eager;
+  planning::MultiModalPlan lazy_plan, eager_plan;
+  planning::MultiModalSearch lazy_search, eager_search;
+  const double lazy_ms = firstQuery(true, lazy, lazy_plan, lazy_search);
+  const double eager_ms = firstQuery(false, eager, eager_plan, eager_search);
+  const std::size_t stored = lazy.countEdges(true) + lazy.countEdges(false);
+  const std::size_t unchecked = lazy.countUnchecked(true) + lazy.countUnchecked(false);
+  BenchResult b;
+  b.name = "lazy_first_query_" + w.scenario.name + "_N" + std::to_string(n_total);
+  b.ours_ms = lazy_ms;
+  b.peer = "morphnav eager build + query (same nodes, same query, one thread)";
+  b.peer_ms = eager_ms;
+  b.extra = {{"feasible", lazy_plan.feasible && eager_plan.feasible},
+             {"energy_j", lazy_plan.energyTotal()},
+             {"eager_energy_j", eager_plan.energyTotal()},
+             {"expansions", lazy_search.expansions},
+             {"edges_validated", lazy_search.edges_validated},
+             {"edges_invalid", lazy_search.edges_invalid},
+             {"pairs_validated", stored - unchecked},
+             {"pairs_stored", stored},
+             {"eager_pairs", eager.countEdges(true) + eager.countEdges(false)}};
+  return b;
+}
+
 BenchResult oracleGap(const testutil::OracleCase& c) {
   testutil::OracleCaseRunner runner(c);
   const double oracle_ms = timeMs([&] { runner.solveOracle(); }, 1);
@@ -335,6 +393,8 @@ std::vector<BenchResult> runMmprmBench() {
   }
   out.push_back(queryTime(cast, 0, 1, 5000));
   out.push_back(queryTime(warehouse, -1, 0, 5000));
+  out.push_back(lazyFirstQuery(cast, 0, 1, 5000));
+  out.push_back(lazyFirstQuery(warehouse, -1, 0, 5000));
   for (const auto& c : testutil::oracleCases())
     out.push_back(oracleGap(c));
   return out;

@@ -489,28 +489,6 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
   roadmap.setAdjacency(std::move(modes[0]), std::move(modes[1]));
 }
 
-std::size_t validatePathEdges(const MmPrmContext& ctx, Roadmap& roadmap,
-                              const std::vector<std::pair<std::uint32_t, bool>>& states) {
-  std::size_t invalid = 0;
-  for (std::size_t k = 0; k + 1 < states.size(); ++k) {
-    const auto [u, air] = states[k];
-    const std::uint32_t v = states[k + 1].first;
-    if (u == v || u >= roadmap.size() || v >= roadmap.size()) continue;  // a morph, or the query
-    const Roadmap::ModeAdjacency& m = roadmap.adjacency(air);
-    for (std::size_t e = m.offsets[u]; e < m.offsets[u] + m.degree(u); ++e) {
-      if (m.edges[e].to != v) continue;
-      if (m.isUnchecked(e)) {
-        const RoadmapNode &a = roadmap.nodes[u], &b = roadmap.nodes[v];
-        const bool valid = std::isfinite(air ? flightCost(ctx, a, b) : driveCost(ctx, a, b));
-        roadmap.setChecked(air, u, v, valid);
-        invalid += valid ? 0 : 1;
-      }
-      break;
-    }
-  }
-  return invalid;
-}
-
 std::size_t validateAllEdges(const MmPrmContext& ctx, Roadmap& roadmap) {
   std::size_t validated = 0;
   for (const bool air : {false, true}) {

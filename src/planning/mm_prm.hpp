@@ -64,12 +64,6 @@ Roadmap buildMmPrm(const MmPrmContext& ctx, const MmPrmParams& params);
 void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_new, int threads,
                   bool lazy = false);
 
-/// Lazy roadmaps: validates the unchecked roadmap edges between consecutive states of a
-/// path ((node, air) pairs; a node >= roadmap.size() is a query's start or goal, whose edges
-/// are validated when the query connects them). Returns how many were invalid (0: the path
-/// holds).
-std::size_t validatePathEdges(const MmPrmContext& ctx, Roadmap& roadmap,
-                              const std::vector<std::pair<std::uint32_t, bool>>& states);
 /// Validates every unchecked edge and drops the invalid ones: the roadmap is then the eager
 /// one, array for array. Returns the number of pairs validated.
 std::size_t validateAllEdges(const MmPrmContext& ctx, Roadmap& roadmap);

@@ -170,4 +170,110 @@ MultiModalSearch searchMultiModal(const QueryGraph& graph, const MultiModalQuery
   return out;
 }
 
+MultiModalSearch searchMultiModalLazy(const QueryGraph& graph, const MultiModalQuery& query,
+                                      Roadmap& roadmap) {
+  if (&graph.roadmap() != &roadmap) {
+    throw std::invalid_argument("searchMultiModalLazy: the query graph is over another roadmap");
+  }
+  const MmPrmContext& ctx = graph.context();
+  const std::size_t n_states = graph.nodeCount() * 2;
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  constexpr std::size_t kChecked = QueryGraph::kNotRoadmapEdge;
+  std::vector<double> g(n_states, kInf);     // closed states: the optimal cost
+  std::vector<double> best(n_states, kInf);  // open states: the best arrival offered
+  std::vector<std::uint32_t> parent(n_states, kNone);
+  std::vector<char> closed(n_states, 0);
+  std::vector<double> h_memo(n_states, -1.0);
+  auto h = [&](std::uint32_t state) {
+    double& m = h_memo[state];
+    if (m < 0.0) m = multiModalHeuristic(graph, query, state / 2, state % 2);
+    return m;
+  };
+  struct Arrival {
+    double f, g;
+    std::uint32_t to, from;
+    std::size_t edge;  // the roadmap edge from -> to, or kChecked
+    bool operator>(const Arrival& o) const { return f > o.f; }
+  };
+  std::priority_queue<Arrival, std::vector<Arrival>, std::greater<>> open;
+  auto offer = [&](std::uint32_t from, std::uint32_t to, double ng, std::size_t edge) {
+    if (closed[to] || !(ng < best[to])) return;
+    best[to] = ng;
+    open.push({ng + h(to), ng, to, from, edge});
+  };
+  // A dead arrival may have kept better ones than the rest of the open list from being
+  // offered: offer the best arrival from a closed predecessor again. The predecessors of a
+  // roadmap state are its row's nodes (pairs), its other mode (a morph) and the start.
+  auto reoffer = [&](std::uint32_t t) {
+    const std::uint32_t node = t / 2;
+    const bool air = t % 2 != 0;
+    best[t] = kInf;
+    double bg = kInf;
+    std::uint32_t bfrom = kNone;
+    std::size_t bedge = kChecked;
+    auto from = [&](std::uint32_t p) {
+      if (!closed[p]) return;
+      graph.forEachEdgeIndexed(p / 2, p % 2 != 0,
+                               [&](std::uint32_t to, bool to_air, double c, std::size_t e) {
+                                 if (to * 2 + (to_air ? 1u : 0u) != t || !(g[p] + c < bg)) return;
+                                 bg = g[p] + c;
+                                 bfrom = p;
+                                 bedge = e;
+                               });
+    };
+    const Roadmap::ModeAdjacency& adj = roadmap.adjacency(air);
+    for (const Roadmap::ModeEdge* e = adj.begin(node); e != adj.end(node); ++e)
+      from(e->to * 2 + (air ? 1u : 0u));
+    from(node * 2 + (air ? 0u : 1u));
+    from(graph.startNode() * 2 + (air ? 1u : 0u));
+    if (bfrom != kNone) offer(bfrom, t, bg, bedge);
+  };
+  const std::uint32_t start =
+      graph.startNode() * 2 + (query.start_mode == LocomotionMode::kAir ? 1 : 0);
+  offer(kNone, start, 0.0, kChecked);
+  MultiModalSearch out;
+  std::uint32_t goal_state = kNone;
+  while (!open.empty()) {
+    const Arrival a = open.top();
+    open.pop();
+    if (closed[a.to] || a.g > best[a.to]) continue;  // closed, or offered better since
+    if (a.edge != kChecked) {
+      const bool air = a.to % 2 != 0;
+      const std::uint32_t u = a.from / 2, v = a.to / 2;
+      if (roadmap.adjacency(air).isUnchecked(a.edge)) {
+        const RoadmapNode &nu = roadmap.nodes[u], &nv = roadmap.nodes[v];
+        const bool valid = std::isfinite(air ? flightCost(ctx, nu, nv) : driveCost(ctx, nu, nv));
+        roadmap.setChecked(air, u, v, valid);
+        ++out.edges_validated;
+        out.edges_invalid += valid ? 0 : 1;
+      }
+      if (roadmap.adjacency(air).edges[a.edge].cost == kNoEdge) {
+        reoffer(a.to);
+        continue;
+      }
+    }
+    closed[a.to] = 1;
+    g[a.to] = a.g;
+    parent[a.to] = a.from;
+    ++out.expansions;
+    const std::uint32_t node = a.to / 2;
+    const bool air = a.to % 2 != 0;
+    if (node == graph.goalNode() && acceptsGoal(query.goal_mode, air)) {
+      goal_state = a.to;
+      break;
+    }
+    graph.forEachEdgeIndexed(node, air,
+                             [&](std::uint32_t to, bool to_air, double c, std::size_t e) {
+                               offer(a.to, to * 2 + (to_air ? 1u : 0u), a.g + c, e);
+                             });
+  }
+  if (goal_state == kNone) return out;
+  out.found = true;
+  out.cost = g[goal_state];
+  for (std::uint32_t s = goal_state; s != kNone; s = parent[s])
+    out.states.emplace_back(s / 2, s % 2 != 0);
+  std::reverse(out.states.begin(), out.states.end());
+  return out;
+}
+
 }  // namespace morphnav::planning

@@ -63,6 +63,33 @@ class QueryGraph {
         visit(e);
     }
   }
+  /// forEachEdge() with each roadmap edge's index in its mode's CSR arrays
+  /// (kNotRoadmapEdge for morphs and the query's own edges): fn(to, to_air, cost, index).
+  /// For the lazy search, which validates edges as it uses them; edges found invalid
+  /// (kNoEdge) are skipped.
+  static constexpr std::size_t kNotRoadmapEdge = ~std::size_t{0};
+  template <typename Fn>
+  void forEachEdgeIndexed(std::uint32_t node, bool air, Fn&& fn) const {
+    if (node >= roadmap_->size()) {
+      forEachEdge(node, air, [&](std::uint32_t to, bool to_air, double c) {
+        fn(to, to_air, c, kNotRoadmapEdge);
+      });
+      return;
+    }
+    const RoadmapNode& n = roadmap_->nodes[node];
+    if (n.kind == NodeKind::kGround && n.landing)
+      fn(node, !air, air ? morph_to_ugv_ : morph_to_uas_, kNotRoadmapEdge);
+    const Roadmap::ModeAdjacency& adj = roadmap_->adjacency(air);
+    for (std::size_t e = adj.offsets[node]; e < adj.offsets[node] + adj.degree(node); ++e) {
+      if (adj.edges[e].cost != kNoEdge) fn(adj.edges[e].to, air, double(adj.edges[e].cost), e);
+    }
+    for (std::uint32_t k = into_offsets_[node]; k < into_offsets_[node + 1]; ++k) {
+      const RoadmapEdge& e = into_extra_[k].second;
+      const float c = air ? e.air_cost : e.ground_cost;
+      if (c != kNoEdge) fn(e.to, air, static_cast<double>(c), kNotRoadmapEdge);
+    }
+  }
+  const Roadmap& roadmap() const { return *roadmap_; }
   const MmPrmContext& context() const { return *ctx_; }
   /// The ALT bound of a state (0 without landmarks, for the start and for the goal).
   double landmarkBound(std::uint32_t node, bool air) const {
@@ -87,12 +114,25 @@ struct MultiModalSearch {
   double cost = 0.0;
   std::vector<std::pair<std::uint32_t, bool>> states;  ///< (node, air) from start to goal
   std::size_t expansions = 0;
+  std::size_t edges_validated = 0;  ///< lazy search: edges whose motion it checked
+  std::size_t edges_invalid = 0;    ///< of those, found invalid (dropped from the roadmap)
 };
 
 /// A* from (start, start_mode) to the goal node in an accepted mode. `use_heuristic` = false
 /// gives Dijkstra (for tests and the oracle comparison).
 MultiModalSearch searchMultiModal(const QueryGraph& graph, const MultiModalQuery& query,
                                   bool use_heuristic = true);
+
+/// A* on a lazy roadmap (MmPrmParams::lazy_edges), `graph` built over `roadmap`, after Lazy
+/// Weighted A* (Cohen, Phillips & Likhachev 2014): an arrival is pushed with its unchecked
+/// edge, and the edge's motion is validated only when that arrival is popped, so only the
+/// edges into expanded states get checked. An invalid one is dropped from the roadmap and its
+/// state is re-offered from its best closed predecessor (the arrivals a dead one had
+/// suppressed; roadmap edges come in pairs, so the predecessors are the state's row). Same
+/// cost as searchMultiModal on the validated roadmap: every state closes through a valid
+/// edge with its optimal g.
+MultiModalSearch searchMultiModalLazy(const QueryGraph& graph, const MultiModalQuery& query,
+                                      Roadmap& roadmap);
 
 /// The heuristic of a state, as the search uses it.
 double multiModalHeuristic(const QueryGraph& graph, const MultiModalQuery& query,
@@ -107,17 +147,15 @@ MultiModalPlan planMultiModal(const Roadmap& roadmap, const MmPrmContext& ctx,
                               const MultiModalQuery& query, bool smooth = true,
                               const RoadmapLandmarks* landmarks = nullptr);
 
-/// The same on a lazy roadmap (MmPrmParams::lazy_edges), Lazy PRM's query loop (Bohlin &
-/// Kavraki 2000): search, validate the unchecked edges of the path found, and while any was
-/// invalid (now dropped from the roadmap) search again. The path that comes out is all valid
-/// and optimal on the validated roadmap: every edge the eager build keeps is in the lazy
-/// graph at the same cost, and the lazy graph only loses invalid ones. Landmarks built on the
-/// lazy graph stay admissible and consistent (its costs only rise as edges drop). On a roadmap
-/// without unchecked edges it is planMultiModal. `rounds` (optional) receives the number of
-/// searches run.
+/// The same on a lazy roadmap (MmPrmParams::lazy_edges) with searchMultiModalLazy, which
+/// validates the edges it needs in place. The plan equals the eager roadmap's: every edge
+/// the eager build keeps is in the lazy graph at the same cost, and the lazy graph only loses
+/// invalid ones. Landmarks built on the lazy graph stay admissible and consistent (its costs
+/// only rise as edges drop). On a roadmap without lazy flags it is planMultiModal.
+/// `search` (optional) receives the search's counts.
 MultiModalPlan planMultiModalLazy(Roadmap& roadmap, const MmPrmContext& ctx,
                                   const MultiModalQuery& query, bool smooth = true,
                                   const RoadmapLandmarks* landmarks = nullptr,
-                                  int* rounds = nullptr);
+                                  MultiModalSearch* search = nullptr);
 
 }  // namespace morphnav::planning

@@ -156,29 +156,19 @@ MultiModalPlan planMultiModal(const Roadmap& roadmap, const MmPrmContext& ctx,
 
 MultiModalPlan planMultiModalLazy(Roadmap& roadmap, const MmPrmContext& ctx,
                                   const MultiModalQuery& query, bool smooth,
-                                  const RoadmapLandmarks* landmarks, int* rounds) {
-  if (!roadmap.hasLazyFlags()) {
-    if (rounds != nullptr) *rounds = 1;
-    return planMultiModal(roadmap, ctx, query, smooth, landmarks);
-  }
+                                  const RoadmapLandmarks* landmarks, MultiModalSearch* search) {
+  if (!roadmap.hasLazyFlags()) return planMultiModal(roadmap, ctx, query, smooth, landmarks);
   const core::RealClock stopwatch;  // measures computation time only
   MultiModalPlan plan;
-  int round = 0;
   try {
-    const QueryGraph graph(roadmap, ctx, query, landmarks);  // reads the live CSR arrays
-    for (;;) {
-      ++round;
-      MultiModalSearch search = searchMultiModal(graph, query);
-      // Each round drops at least one edge of a finite graph, so the loop ends.
-      if (search.found && validatePathEdges(ctx, roadmap, search.states) > 0) continue;
-      plan = extractPlan(graph, search, smooth);
-      break;
-    }
+    const QueryGraph graph(roadmap, ctx, query, landmarks);
+    const MultiModalSearch found = searchMultiModalLazy(graph, query, roadmap);
+    if (search != nullptr) *search = found;
+    plan = extractPlan(graph, found, smooth);
   } catch (const std::invalid_argument& e) {
     plan.feasible = false;
     plan.reason = e.what();
   }
-  if (rounds != nullptr) *rounds = round;
   plan.plan_time_ms = stopwatch.now() * 1e3;
   return plan;
 }

@@ -80,9 +80,9 @@ TEST(LazyRoadmap, HoldsTheEagerEdgesAndValidatesToTheEagerRoadmap) {
 
 // Every query between the scenario's points (start and goals, both ways): the same energy as
 // on the eager roadmap, with landmarks built on the lazy graph, while most of the lazy
-// roadmap stays unchecked. Some searches meet invalid edges and search again.
+// roadmap stays unchecked. The searches meet invalid edges on the way (and go around them).
 TEST(LazyRoadmap, QueriesFindTheEagerOptimum) {
-  int repeated = 0;
+  std::size_t invalid = 0;
   for (const char* name : {"cast_arena", "platform", "gap_detour"}) {
     SCOPED_TRACE(name);
     const auto w = testutil::MmPrmWorld::builtin(name);
@@ -101,24 +101,25 @@ TEST(LazyRoadmap, QueriesFindTheEagerOptimum) {
         q.start = points[a];
         q.goal = points[b];
         const auto want = planning::planMultiModal(eager, w->ctx, q, false, &eager_lm);
-        int rounds = 0;
-        const auto got = planning::planMultiModalLazy(lazy, w->ctx, q, false, &lazy_lm, &rounds);
+        planning::MultiModalSearch search;
+        const auto got = planning::planMultiModalLazy(lazy, w->ctx, q, false, &lazy_lm, &search);
         ASSERT_EQ(got.feasible, want.feasible) << a << " -> " << b << ": " << got.reason;
         if (!want.feasible) continue;
         ++queries;
-        repeated += rounds > 1 ? 1 : 0;
+        invalid += search.edges_invalid;
+        EXPECT_LE(search.edges_invalid, search.edges_validated);
         EXPECT_NEAR(got.energyTotal(), want.energyTotal(), 1e-9 * want.energyTotal())
-            << a << " -> " << b << " after " << rounds << " searches";
+            << a << " -> " << b;
         EXPECT_EQ(got.transitions, want.transitions);
       }
     }
     EXPECT_GE(queries, 2);
-    // The queries validated a small part of the roadmap.
+    // The queries validated a small part of the roadmap (12 % in the small gap_detour world).
     const std::size_t unchecked = lazy.countUnchecked(true) + lazy.countUnchecked(false);
     const std::size_t stored = lazy.countEdges(true) + lazy.countEdges(false);
-    EXPECT_GT(unchecked, stored * 9 / 10);
+    EXPECT_GT(unchecked, stored * 3 / 4);
   }
-  EXPECT_GT(repeated, 0);
+  EXPECT_GT(invalid, 0u);
 }
 
 TEST(LazyRoadmap, IsSavedOnlyValidated) {

@@ -177,6 +177,45 @@ TEST(MultiModalAStar, EqualsDijkstraAndHeuristicBoundsCostToGo) {
   EXPECT_GT(landmark_tighter, 1000);  // the landmarks do add information
 }
 
+// The lazy search (validating edges as it pops them) against Dijkstra on the eager roadmap of
+// the same nodes, with and without landmarks built on the lazy graph, on 100 random worlds.
+TEST(MultiModalAStar, LazySearchEqualsDijkstraOnTheEagerRoadmap) {
+  int solved = 0;
+  std::size_t invalid = 0;
+  for (std::uint32_t seed = 1; seed <= 100; ++seed) {
+    const auto w = testutil::MmPrmWorld::fromYaml(randomWorldYaml(seed));
+    planning::MmPrmParams p;
+    p.ground_nodes = 120;
+    p.air_nodes = 180;
+    p.radius = 1.4;
+    p.seed = seed;
+    const auto eager = planning::buildMmPrm(w->ctx, p);
+    p.lazy_edges = true;
+    MultiModalQuery q;
+    q.start = w->sc.start.position;
+    q.goal = w->sc.goals.front().position;
+    q.goal_mode = seed % 4 == 0 ? planning::GoalMode::kGround : planning::GoalMode::kAny;
+    const planning::QueryGraph plain(eager, w->ctx, q);
+    const auto dist = dijkstraFrom(plain, plain.startNode() * 2);
+    const double ref = q.goal_mode == planning::GoalMode::kGround
+                           ? dist[plain.goalNode() * 2]
+                           : std::min(dist[plain.goalNode() * 2], dist[plain.goalNode() * 2 + 1]);
+    for (const bool with_landmarks : {false, true}) {
+      auto lazy = planning::buildMmPrm(w->ctx, p);
+      const auto landmarks = planning::RoadmapLandmarks::build(lazy, w->ctx, 4);
+      const planning::QueryGraph graph(lazy, w->ctx, q, with_landmarks ? &landmarks : nullptr);
+      const auto found = planning::searchMultiModalLazy(graph, q, lazy);
+      ASSERT_EQ(found.found, std::isfinite(ref)) << "seed " << seed;
+      invalid += found.edges_invalid;
+      if (!found.found) continue;
+      ++solved;
+      EXPECT_NEAR(found.cost, ref, 1e-6 * ref) << "seed " << seed;
+    }
+  }
+  EXPECT_GT(solved, 120);
+  EXPECT_GT(invalid, 100u);  // the searches do meet (and route around) invalid edges
+}
+
 TEST(MmPrmBehaviour, OpenFieldNeverFlies) {
   const auto w = testutil::MmPrmWorld::builtin("open_field");
   const auto roadmap = planning::buildMmPrm(w->ctx, {});
