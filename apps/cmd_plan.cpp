@@ -19,6 +19,7 @@ struct PlanArgs {
   double radius = -1.0;
   std::uint64_t seed = 1;
   std::string roadmap_in, roadmap_out;
+  bool lazy = false;
   bool json = false;
 };
 
@@ -103,6 +104,12 @@ int runPlan(const PlanArgs& args) {
   if (args.air_nodes >= 0) params.air_nodes = args.air_nodes;
   if (args.radius > 0) params.radius = args.radius;
   params.seed = args.seed;
+  if (args.lazy) {
+    // One query on a fresh roadmap: its edges are validated as the search needs them, and
+    // landmarks (a Dijkstra each over the whole roadmap) would cost more than they save.
+    params.lazy_edges = true;
+    params.landmarks = 0;
+  }
   planning::MultiModalPlanner mm(sc, maps, params);
   double build_ms = 0.0;
   if (!args.roadmap_in.empty()) {
@@ -132,6 +139,8 @@ int runPlan(const PlanArgs& args) {
       {"ground_edges", mm.roadmap().countEdges(true)},
       {"air_edges", mm.roadmap().countEdges(false)},
       {"radius_m", mm.roadmap().radius},
+      {"lazy", args.lazy},
+      {"edges_unchecked", mm.roadmap().countUnchecked(true) + mm.roadmap().countUnchecked(false)},
       {"build_ms", build_ms}};
   planning::GridAStar astar;
   const auto ground = astar.plan(maps.costmap.costmap(), from.head<2>(), to.head<2>());
@@ -201,6 +210,9 @@ void registerPlanCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--seed", args->seed, "sampling seed");
   cmd->add_option("--roadmap-in", args->roadmap_in, "load a saved roadmap instead of building");
   cmd->add_option("--roadmap-out", args->roadmap_out, "save the roadmap to this file");
+  cmd->add_flag("--lazy", args->lazy,
+                "Lazy PRM: validate only the edges the query needs, no landmarks (one query on a "
+                "fresh roadmap)");
   cmd->add_flag("--json", args->json, "print one JSON document on stdout");
   cmd->callback([args, &exit_code] { exit_code = runGuarded([&] { return runPlan(*args); }); });
 }
