@@ -655,40 +655,54 @@ TEST(Roadmap, DeterministicForASeed) {
   expectSameGraph(a, b);
 }
 
+// Eager, and lazy: a lazy roadmap's edges are validated on the new maps before the repair,
+// and its new nodes are connected lazily.
 TEST(Roadmap, RepairAfterAMapChangeLeavesNoStaleEdges) {
-  const auto before = testutil::MmPrmWorld::builtin("cast_arena");
-  planning::MmPrmParams p;
-  p.ground_nodes = 800;
-  p.air_nodes = 800;
-  auto roadmap = planning::buildMmPrm(before->ctx, p);
-  // A new 2 m tall box appears outside the enclosure.
-  auto sc = world::loadBuiltinScenario("cast_arena");
-  const core::Aabb box{core::Vec3(-3.0, -0.5, 0.0), core::Vec3(-2.0, 0.5, 2.0)};
-  auto solids = sc.world.solids();
-  solids.push_back(world::Solid::box(box.center(), box.size()));
-  sc.world = world::World(sc.world.bounds(), sc.world.groundHeight(), solids);
-  testutil::MmPrmWorld after(std::move(sc));
-  core::Aabb region = box;
-  region.min -= core::Vec3::Constant(0.6);
-  region.max += core::Vec3::Constant(0.6);
-  const std::size_t resampled = planning::repairRoadmap(after.ctx, roadmap, region, p);
-  EXPECT_GT(resampled, 0u);
-  // Every stored edge agrees with a fresh validation on the new maps.
-  std::size_t checked = 0;
-  for (std::size_t i = 0; i < roadmap.size(); ++i) {
-    const auto& a = roadmap.nodes[i];
-    for (const auto& edge : roadmap.edgesOf(i)) {
-      const auto* e = &edge;
-      const auto& b = roadmap.nodes[e->to];
-      EXPECT_EQ(std::isfinite(e->air_cost), std::isfinite(planning::flightCost(after.ctx, a, b)))
-          << a.position.transpose() << " (" << int(a.kind) << a.landing << ") -> "
-          << b.position.transpose() << " (" << int(b.kind) << b.landing << ")";
-      EXPECT_EQ(std::isfinite(e->ground_cost), std::isfinite(planning::driveCost(after.ctx, a, b)));
-      ++checked;
+  for (const bool lazy : {false, true}) {
+    SCOPED_TRACE(lazy ? "lazy" : "eager");
+    const auto before = testutil::MmPrmWorld::builtin("cast_arena");
+    planning::MmPrmParams p;
+    p.ground_nodes = 800;
+    p.air_nodes = 800;
+    p.lazy_edges = lazy;
+    auto roadmap = planning::buildMmPrm(before->ctx, p);
+    // A new 2 m tall box appears outside the enclosure.
+    auto sc = world::loadBuiltinScenario("cast_arena");
+    const core::Aabb box{core::Vec3(-3.0, -0.5, 0.0), core::Vec3(-2.0, 0.5, 2.0)};
+    auto solids = sc.world.solids();
+    solids.push_back(world::Solid::box(box.center(), box.size()));
+    sc.world = world::World(sc.world.bounds(), sc.world.groundHeight(), solids);
+    testutil::MmPrmWorld after(std::move(sc));
+    core::Aabb region = box;
+    region.min -= core::Vec3::Constant(0.6);
+    region.max += core::Vec3::Constant(0.6);
+    const std::size_t resampled = planning::repairRoadmap(after.ctx, roadmap, region, p);
+    EXPECT_GT(resampled, 0u);
+    const std::size_t unchecked = roadmap.countUnchecked(true) + roadmap.countUnchecked(false);
+    if (lazy) {
+      EXPECT_GT(unchecked, 0u);  // the new nodes' edges
+      EXPECT_GT(planning::validateAllEdges(after.ctx, roadmap), 0u);
+    } else {
+      EXPECT_EQ(unchecked, 0u);
     }
-    if (a.kind == planning::NodeKind::kAir) {
-      EXPECT_TRUE(after.air->stateValid(a.position));
+    // Every stored edge agrees with a fresh validation on the new maps.
+    std::size_t checked = 0;
+    for (std::size_t i = 0; i < roadmap.size(); ++i) {
+      const auto& a = roadmap.nodes[i];
+      for (const auto& edge : roadmap.edgesOf(i)) {
+        const auto* e = &edge;
+        const auto& b = roadmap.nodes[e->to];
+        EXPECT_EQ(std::isfinite(e->air_cost), std::isfinite(planning::flightCost(after.ctx, a, b)))
+            << a.position.transpose() << " (" << int(a.kind) << a.landing << ") -> "
+            << b.position.transpose() << " (" << int(b.kind) << b.landing << ")";
+        EXPECT_EQ(std::isfinite(e->ground_cost),
+                  std::isfinite(planning::driveCost(after.ctx, a, b)));
+        ++checked;
+      }
+      if (a.kind == planning::NodeKind::kAir) {
+        EXPECT_TRUE(after.air->stateValid(a.position));
+      }
     }
+    EXPECT_GT(checked, 10000u);
   }
-  EXPECT_GT(checked, 10000u);
 }
