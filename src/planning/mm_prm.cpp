@@ -460,13 +460,16 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
       if (d > 0) std::copy(old.begin(i), old.begin(i) + d, modes[m].edges.data() + offsets[i]);
       cursor[m][i] = offsets[i] + static_cast<std::uint32_t>(d);
     }
-    // Lazy flags: the old edges keep theirs, the new ones are unchecked in a lazy build.
+    // Lazy flags: the old edges keep theirs (checked when they have none), the new ones are
+    // unchecked in a lazy build.
     if (lazy || !old.unchecked.empty()) {
       auto& flags = modes[m].unchecked;
-      flags.assign(modes[m].edges.size(), lazy ? 1 : 0);
-      for (std::size_t i = 0; i < n && !old.unchecked.empty(); ++i) {
-        std::copy_n(old.unchecked.begin() + old.offsets[i], old.degree(i),
-                    flags.begin() + offsets[i]);
+      flags.assign(modes[m].edges.size(), 0);
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t d = old.degree(i);
+        if (!old.unchecked.empty())
+          std::copy_n(old.unchecked.begin() + old.offsets[i], d, flags.begin() + offsets[i]);
+        std::fill(flags.begin() + offsets[i] + d, flags.begin() + offsets[i + 1], lazy ? 1 : 0);
       }
     }
   }

@@ -680,7 +680,18 @@ TEST(Roadmap, RepairAfterAMapChangeLeavesNoStaleEdges) {
     EXPECT_GT(resampled, 0u);
     const std::size_t unchecked = roadmap.countUnchecked(true) + roadmap.countUnchecked(false);
     if (lazy) {
-      EXPECT_GT(unchecked, 0u);  // the new nodes' edges
+      // Exactly the new nodes' pairs: the old edges were validated on the new maps.
+      const std::size_t first_new = roadmap.size() - resampled;
+      std::size_t new_pairs = 0;
+      for (const bool air : {false, true}) {
+        const auto& m = roadmap.adjacency(air);
+        for (std::size_t i = 0; i < roadmap.size(); ++i) {
+          for (const auto* e = m.begin(i); e != m.end(i); ++e)
+            new_pairs += e->to > i && std::max<std::size_t>(e->to, i) >= first_new ? 1u : 0u;
+        }
+      }
+      EXPECT_GT(unchecked, 0u);
+      EXPECT_EQ(unchecked, new_pairs);
       EXPECT_GT(planning::validateAllEdges(after.ctx, roadmap), 0u);
     } else {
       EXPECT_EQ(unchecked, 0u);
