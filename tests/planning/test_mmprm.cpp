@@ -118,6 +118,16 @@ std::string randomWorldYaml(std::uint32_t seed) {
   return y.str();
 }
 
+// A small roadmap for a random world (~300 nodes).
+planning::MmPrmParams randomWorldParams(std::uint32_t seed) {
+  planning::MmPrmParams p;
+  p.ground_nodes = 120;
+  p.air_nodes = 180;
+  p.radius = 1.4;
+  p.seed = seed;
+  return p;
+}
+
 }  // namespace
 
 // With and without ALT landmarks: A* = Dijkstra, h <= exact cost-to-go on every state, and h
@@ -126,11 +136,7 @@ TEST(MultiModalAStar, EqualsDijkstraAndHeuristicBoundsCostToGo) {
   int solved = 0, checked_states = 0, checked_edges = 0, landmark_tighter = 0;
   for (std::uint32_t seed = 1; seed <= 100; ++seed) {
     const auto w = testutil::MmPrmWorld::fromYaml(randomWorldYaml(seed));
-    planning::MmPrmParams p;
-    p.ground_nodes = 120;
-    p.air_nodes = 180;
-    p.radius = 1.4;
-    p.seed = seed;
+    planning::MmPrmParams p = randomWorldParams(seed);
     const auto roadmap = planning::buildMmPrm(w->ctx, p);
     const auto landmarks = planning::RoadmapLandmarks::build(roadmap, w->ctx, 4);
     ASSERT_EQ(landmarks.count(), 4) << "seed " << seed;
@@ -184,11 +190,7 @@ TEST(MultiModalAStar, LazySearchEqualsDijkstraOnTheEagerRoadmap) {
   std::size_t invalid = 0;
   for (std::uint32_t seed = 1; seed <= 100; ++seed) {
     const auto w = testutil::MmPrmWorld::fromYaml(randomWorldYaml(seed));
-    planning::MmPrmParams p;
-    p.ground_nodes = 120;
-    p.air_nodes = 180;
-    p.radius = 1.4;
-    p.seed = seed;
+    planning::MmPrmParams p = randomWorldParams(seed);
     const auto eager = planning::buildMmPrm(w->ctx, p);
     p.lazy_edges = true;
     MultiModalQuery q;
