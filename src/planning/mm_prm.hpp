@@ -28,9 +28,10 @@ struct MmPrmParams {
   /// build time; 0 disables them. 16 keeps every cast_arena query at 5k nodes under 0.5 ms.
   int landmarks = 16;
   /// Lazy PRM (Bohlin & Kavraki 2000): the build stores every neighbour pair's costs without
-  /// validating its motion; a query validates only the edges of the paths it finds, drops the
-  /// invalid ones and searches again (planMultiModalLazy). Same plans as the eager roadmap;
-  /// pays for a few queries on a fresh roadmap, while an eager one pays off over many.
+  /// validating its motion; a query validates only the edges it expands through and drops the
+  /// invalid ones (planMultiModalLazy / searchMultiModalLazy). Same plans as the eager
+  /// roadmap. A fresh roadmap's first query (build + search, 5k nodes) measured 2.2-4x faster
+  /// than eager; a reused roadmap is better eager, with landmarks.
   bool lazy_edges = false;
 };
 
