@@ -210,10 +210,11 @@ void Roadmap::setAdjacency(ModeAdjacency ground, ModeAdjacency air) {
 }
 
 void Roadmap::save(const std::filesystem::path& path) const {
-  const std::size_t unchecked = countUnchecked(true) + countUnchecked(false);
-  if (unchecked > 0) {
-    throw std::logic_error("Roadmap::save: " + std::to_string(unchecked) +
-                           " edges of this lazy roadmap are not validated yet (validateAllEdges)");
+  // Flags also mean edges may be marked invalid in place (kNoEdge), which load() rejects.
+  if (hasLazyFlags()) {
+    const std::size_t unchecked = countUnchecked(true) + countUnchecked(false);
+    throw std::logic_error("Roadmap::save: a lazy roadmap (" + std::to_string(unchecked) +
+                           " pairs not validated yet): validateAllEdges() first");
   }
   std::ofstream out(path, std::ios::binary);
   if (!out) throw RoadmapFileError(path.string() + ": cannot write");

@@ -102,7 +102,7 @@ class Roadmap {
   /// Binary file (magic "MNRM", little-endian). Version 2 stores the two modes' CSR arrays;
   /// version-1 files (one combined edge list) are still read. load() validates every field and
   /// throws RoadmapFileError for truncated, corrupt or foreign files. save() refuses (throws
-  /// std::logic_error) a roadmap with edges not validated yet: validateAllEdges() first.
+  /// std::logic_error) a roadmap with lazy flags: validateAllEdges() first.
   void save(const std::filesystem::path& path) const;
   static Roadmap load(const std::filesystem::path& path);
   /// The same from a stream of `size` bytes; `name` is used in the messages.

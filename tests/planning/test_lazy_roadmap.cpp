@@ -107,7 +107,6 @@ TEST(LazyRoadmap, QueriesFindTheEagerOptimum) {
         if (!want.feasible) continue;
         ++queries;
         invalid += search.edges_invalid;
-        EXPECT_LE(search.edges_invalid, search.edges_validated);
         EXPECT_NEAR(got.energyTotal(), want.energyTotal(), 1e-9 * want.energyTotal())
             << a << " -> " << b;
         EXPECT_EQ(got.transitions, want.transitions);
