@@ -1,0 +1,115 @@
+#include "slam/slam_backend.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace morphnav::slam {
+namespace {
+
+// Edge information from a pose covariance: the diagonal only (the off-diagonal terms of a
+// Gauss-Newton covariance are optimistic), with floors so that no edge is infinitely stiff.
+Matrix6d informationFrom(const Matrix6d& cov) {
+  Matrix6d info = Matrix6d::Zero();
+  for (int i = 0; i < 6; ++i) {
+    const double floor = i < 3 ? 1e-6 : 2.5e-7;  // (1 mm)^2, (0.5 mrad)^2
+    info(i, i) = 1.0 / std::max(cov(i, i), floor);
+  }
+  return info;
+}
+
+constexpr int kCovisibleVotes = 30;  ///< shared landmarks for a covisibility edge
+
+}  // namespace
+
+std::vector<std::size_t> SlamSystem::Backend::placeCandidates(const SlamSystem& s,
+                                                              const FrameFeatures& f,
+                                                              double stamp_s) const {
+  (void)s;
+  (void)stamp_s;
+  std::vector<std::size_t> out;
+  if (!vocabulary || database.size() == 0 || f.descriptors.empty()) return out;
+  const BowVector v = vocabulary->transform(f.descriptors);
+  for (const auto& m : database.query(v, params.loop_candidates + 2))
+    out.push_back(static_cast<std::size_t>(entry_keyframe[static_cast<std::size_t>(m.entry)]));
+  return out;
+}
+
+std::optional<LoopClosure> SlamSystem::Backend::addKeyframe(SlamSystem& s, std::size_t k,
+                                                            const std::vector<int>& votes,
+                                                            const Matrix6d& covariance) {
+  auto& kfs = s.keyframes_;
+  Keyframe& kf = kfs[k];
+  const int node = graph.addNode(kf.pose);
+  if (node == 0) graph.setFixed(0);
+  const Matrix6d info = informationFrom(covariance);
+  if (k > 0) {
+    graph.addEdge(node - 1, node, kfs[k - 1].pose.inverse() * kf.pose, info, false);
+    for (std::size_t j = 0; j + 1 < k && j < votes.size(); ++j) {
+      if (votes[j] < kCovisibleVotes) continue;
+      graph.addEdge(static_cast<int>(j), node, kfs[j].pose.inverse() * kf.pose, info, false);
+    }
+  }
+  if (params.gravity_prior && kf.up_in_camera) {
+    graph.addGravityPrior(node, *kf.up_in_camera, params.gravity_sigma_rad);
+  }
+  if (!params.loop_closure) return std::nullopt;
+
+  // Place database: the vocabulary is trained once from the first keyframes' descriptors.
+  if (!vocabulary) {
+    if (static_cast<int>(kfs.size()) < params.vocabulary_keyframes) return std::nullopt;
+    std::vector<cv::Mat> all;
+    for (const auto& f : kfs)
+      if (!f.features.descriptors.empty()) all.push_back(f.features.descriptors);
+    cv::Mat stacked;
+    cv::vconcat(all, stacked);
+    vocabulary = BowVocabulary::train(stacked);
+    database = BowDatabase(vocabulary->numWords());
+    for (std::size_t i = 0; i < k; ++i) {
+      bows.push_back(vocabulary->transform(kfs[i].features.descriptors));
+      kfs[i].bow_entry = database.add(bows.back());
+      entry_keyframe.push_back(static_cast<int>(i));
+    }
+  }
+  const BowVector bow = vocabulary->transform(kf.features.descriptors);
+
+  // Candidates: keyframes at least loop_min_age_s older, not already in the local map.
+  int max_entry = 0;
+  while (max_entry < database.size() &&
+         kfs[static_cast<std::size_t>(entry_keyframe[static_cast<std::size_t>(max_entry)])]
+                 .stamp_s <= kf.stamp_s - params.loop_min_age_s) {
+    ++max_entry;
+  }
+  std::optional<LoopClosure> closure;
+  if (max_entry > 0) {
+    const auto matches = database.query(bow, params.loop_candidates, max_entry);
+    for (const auto& m : matches) {
+      const auto c = static_cast<std::size_t>(entry_keyframe[static_cast<std::size_t>(m.entry)]);
+      const bool in_local_map =
+          (c < votes.size() && votes[c] > 0) ||
+          std::find(s.loop_neighbours_.begin(), s.loop_neighbours_.end(), static_cast<int>(c)) !=
+              s.loop_neighbours_.end();
+      if (in_local_map) break;  // the tracker already uses that place: nothing to close
+      const auto r = s.poseFromKeyframe(kf.features, c, params.loop_min_inliers);
+      if (!r) continue;
+      // r->camera_pose is where the old keyframe says the new one is.
+      const core::Pose3 relative = kfs[c].pose.inverse() * r->camera_pose;
+      graph.addEdge(static_cast<int>(c), node, relative, informationFrom(r->covariance), true);
+      const core::Pose3 before = kf.pose;
+      graph.optimize();
+      for (std::size_t i = 0; i < kfs.size(); ++i) kfs[i].pose = graph.pose(static_cast<int>(i));
+      closure = LoopClosure{};
+      closure->correction = kf.pose * before.inverse();
+      for (int d = -2; d <= 2; ++d) {
+        const int n = static_cast<int>(c) + d;
+        if (n >= 0 && n < static_cast<int>(k)) closure->neighbours.push_back(n);
+      }
+      break;
+    }
+  }
+  bows.push_back(bow);
+  kf.bow_entry = database.add(bow);
+  entry_keyframe.push_back(static_cast<int>(k));
+  return closure;
+}
+
+}  // namespace morphnav::slam

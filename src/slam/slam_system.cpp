@@ -1,0 +1,319 @@
+// The front end of SlamSystem: prediction, guided tracking against the local map,
+// relocalization, keyframe decisions. The back end is in slam_backend.cpp.
+
+#include "slam/slam_system.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <set>
+
+#include <opencv2/calib3d.hpp>
+
+#include "slam/slam_backend.hpp"
+
+namespace morphnav::slam {
+namespace {
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double rotationAngle(const core::Quat& q) {
+  return 2.0 * std::atan2(q.vec().norm(), std::abs(q.w()));
+}
+
+}  // namespace
+
+const char* toString(TrackingStatus s) {
+  switch (s) {
+    case TrackingStatus::kTracking: return "tracking";
+    case TrackingStatus::kLost: return "lost";
+    case TrackingStatus::kRelocalized: return "relocalized";
+  }
+  return "?";
+}
+
+SlamSystem::SlamSystem(CameraModel camera, SlamParams params, core::Pose3 initial_body_pose)
+    : camera_(camera),
+      params_(params),
+      initial_body_pose_(initial_body_pose),
+      extractor_(params.features),
+      backend_(std::make_unique<Backend>(params)) {}
+
+SlamSystem::~SlamSystem() = default;
+SlamSystem::SlamSystem(SlamSystem&&) noexcept = default;
+SlamSystem& SlamSystem::operator=(SlamSystem&&) noexcept = default;
+
+void SlamSystem::addImu(const ImuMeasurement& m) { imu_.add(m); }
+
+std::optional<core::Pose3> SlamSystem::predictPose(double stamp_s) const {
+  const double dt = stamp_s - last_stamp_;
+  core::Pose3 pred = last_pose_;
+  pred.position += velocity_ * dt;
+  if (params_.use_gyro) {
+    if (auto rb = imu_.rotationBetween(last_stamp_, stamp_s)) {
+      const core::Quat& q_bc = camera_.body_to_camera.orientation;
+      pred.orientation = (last_pose_.orientation * (q_bc.conjugate() * *rb * q_bc)).normalized();
+    }
+  }
+  return pred;
+}
+
+std::vector<MapPointView> SlamSystem::localMap() const {
+  std::set<int> kfs(loop_neighbours_.begin(), loop_neighbours_.end());
+  const int n = static_cast<int>(keyframes_.size());
+  for (int i = std::max(0, n - params_.local_keyframes); i < n; ++i) kfs.insert(i);
+  std::vector<MapPointView> pts;
+  for (int k : kfs) {
+    const Keyframe& kf = keyframes_[static_cast<std::size_t>(k)];
+    for (std::size_t i = 0; i < kf.features.size(); ++i) {
+      if (!(kf.features.depth[i] > 0.0f)) continue;
+      pts.push_back({kf.pointInMap(i), kf.features.descriptor(i), k, static_cast<int>(i)});
+    }
+  }
+  return pts;
+}
+
+std::optional<RefineResult> SlamSystem::trackGuided(const FrameFeatures& f,
+                                                    const core::Pose3& predicted,
+                                                    std::vector<int>* votes) {
+  const auto pts = localMap();
+  const FeatureGrid grid(f, camera_.intrinsics.width, camera_.intrinsics.height);
+  auto matches = matchByProjection(pts, f, grid, predicted, camera_, params_.match);
+  if (static_cast<int>(matches.size()) < 2 * params_.min_inliers) {
+    MatchParams wide = params_.match;
+    wide.radius_px = params_.wide_radius_px;
+    matches = matchByProjection(pts, f, grid, predicted, camera_, wide);
+  }
+  if (getenv("SLAM_DEBUG")) fprintf(stderr, "pts %zu matches %zu\n", pts.size(), matches.size());
+  if (static_cast<int>(matches.size()) < params_.min_inliers) return std::nullopt;
+  std::vector<Correspondence> corr;
+  corr.reserve(matches.size());
+  for (const auto& m : matches) {
+    const auto fi = static_cast<std::size_t>(m.feature);
+    corr.push_back({pts[static_cast<std::size_t>(m.point)].point_map,
+                    {f.keypoints[fi].pt.x, f.keypoints[fi].pt.y},
+                    f.depth[fi]});
+  }
+  auto r = refinePose(corr, camera_.intrinsics, camera_.depth, predicted, params_.refine);
+  if (getenv("SLAM_DEBUG")) fprintf(stderr, "ok %d inliers %d\n", r.ok, r.inliers);
+  if (!r.ok || r.inliers < params_.min_inliers) return std::nullopt;
+  votes->assign(keyframes_.size(), 0);
+  for (std::size_t i = 0; i < matches.size(); ++i)
+    if (r.inlier[i]) ++(*votes)[static_cast<std::size_t>(pts[matches[i].point].keyframe)];
+  return r;
+}
+
+std::optional<RefineResult> SlamSystem::poseFromKeyframe(const FrameFeatures& f, std::size_t k,
+                                                         int min_inliers) const {
+  const Keyframe& kf = keyframes_[k];
+  MatchParams mp = params_.match;
+  mp.ratio = 0.8;
+  const auto matches = matchExhaustive(f, kf.features, mp, true);
+  if (static_cast<int>(matches.size()) < min_inliers) return std::nullopt;
+  std::vector<cv::Point3f> obj;
+  std::vector<cv::Point2f> img;
+  for (const auto& m : matches) {
+    const auto& p = kf.features.points[static_cast<std::size_t>(m.point)];
+    obj.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                     static_cast<float>(p.z()));
+    img.push_back(f.keypoints[static_cast<std::size_t>(m.feature)].pt);
+  }
+  const auto& ki = camera_.intrinsics;
+  const cv::Matx33d kmat(ki.fx, 0, ki.cx, 0, ki.fy, ki.cy, 0, 0, 1);
+  cv::Mat rvec, tvec;
+  std::vector<int> inl;
+  if (!cv::solvePnPRansac(obj, img, kmat, cv::noArray(), rvec, tvec, false, params_.pnp_iterations,
+                          static_cast<float>(params_.pnp_reprojection_px), 0.99, inl,
+                          cv::SOLVEPNP_AP3P) ||
+      static_cast<int>(inl.size()) < min_inliers) {
+    return std::nullopt;
+  }
+  cv::Mat rmat;
+  cv::Rodrigues(rvec, rmat);
+  Eigen::Matrix3d r_c_kf;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r_c_kf(i, j) = rmat.at<double>(i, j);
+  const core::Vec3 t_c_kf(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
+  const core::Pose3 c_in_kf = core::Pose3{t_c_kf, core::Quat(r_c_kf)}.inverse();
+  const core::Pose3 guess = kf.pose * c_in_kf;
+  std::vector<Correspondence> corr;
+  for (const auto& m : matches) {
+    const auto fi = static_cast<std::size_t>(m.feature);
+    corr.push_back({kf.pointInMap(static_cast<std::size_t>(m.point)),
+                    {f.keypoints[fi].pt.x, f.keypoints[fi].pt.y},
+                    f.depth[fi]});
+  }
+  auto r = refinePose(corr, ki, camera_.depth, guess, params_.refine);
+  if (!r.ok || r.inliers < min_inliers) return std::nullopt;
+  return r;
+}
+
+std::optional<RefineResult> SlamSystem::relocalize(const FrameFeatures& f, double stamp_s) {
+  std::vector<std::size_t> candidates = backend_->placeCandidates(*this, f, stamp_s);
+  // The newest keyframes too: most losses are brief, and the robot has not moved far.
+  for (std::size_t i = keyframes_.size(); i > 0 && i + 3 > keyframes_.size(); --i)
+    if (std::find(candidates.begin(), candidates.end(), i - 1) == candidates.end())
+      candidates.push_back(i - 1);
+  std::optional<RefineResult> best;
+  for (std::size_t k : candidates) {
+    auto r = poseFromKeyframe(f, k, params_.relocalization_min_inliers);
+    if (r && (!best || r->inliers > best->inliers)) best = std::move(r);
+  }
+  return best;
+}
+
+bool SlamSystem::needKeyframe(const core::Pose3& pose, int inliers) const {
+  const Keyframe& last = keyframes_.back();
+  const core::Pose3 rel = last.pose.inverse() * pose;
+  return rel.position.norm() > params_.keyframe_translation_m ||
+         rotationAngle(rel.orientation) > params_.keyframe_rotation_rad ||
+         inliers < params_.keyframe_inlier_fraction * keyframe_inliers_;
+}
+
+FrameResult SlamSystem::track(const RgbdInput& frame) {
+  const auto t0 = std::chrono::steady_clock::now();
+  FrameResult out;
+  out.stamp_s = frame.stamp_s;
+  ++stats_.frames;
+  FrameFeatures f = extractor_.extract(frame, camera_);
+  out.features = static_cast<int>(f.size());
+  const bool textured = out.features >= params_.min_features &&
+                        static_cast<int>(f.withDepth()) >= params_.min_depth_features;
+
+  std::optional<RefineResult> r;
+  std::vector<int> votes;
+  bool relocalized = false;
+  if (textured) {
+    if (keyframes_.empty()) {
+      RefineResult init;
+      init.ok = true;
+      init.camera_pose = initial_body_pose_ * camera_.body_to_camera;
+      init.inliers = static_cast<int>(f.withDepth());
+      init.covariance = Matrix6d::Identity() * 1e-8;
+      r = init;
+    } else if (!lost_) {
+      r = trackGuided(f, *predictPose(frame.stamp_s), &votes);
+      if (!r) r = relocalize(f, frame.stamp_s);
+    } else {
+      r = relocalize(f, frame.stamp_s);
+      relocalized = r.has_value();
+    }
+  }
+  if (!r) {
+    if (!lost_) ++stats_.tracking_losses;
+    lost_ = true;
+    velocity_.setZero();
+    out.status = TrackingStatus::kLost;
+    out.frontend_ms = msSince(t0);
+    stats_.frontend_ms_total += out.frontend_ms;
+    return out;
+  }
+  if (relocalized) ++stats_.relocalizations;
+  out.status = relocalized ? TrackingStatus::kRelocalized : TrackingStatus::kTracking;
+  const double dt = frame.stamp_s - last_stamp_;
+  if (!lost_ && ever_tracked_ && dt > 1e-6) {
+    velocity_ = (r->camera_pose.position - last_pose_.position) / dt;
+  } else {
+    velocity_.setZero();
+  }
+  lost_ = false;
+  ever_tracked_ = true;
+  last_stamp_ = frame.stamp_s;
+  last_pose_ = r->camera_pose;
+  out.inliers = r->inliers;
+  out.covariance = r->covariance;
+  out.frontend_ms = msSince(t0);
+
+  // Reference keyframe: the one the pose shares most landmarks with (the newest otherwise).
+  int ref = keyframes_.empty() ? -1 : static_cast<int>(keyframes_.size()) - 1;
+  if (!votes.empty()) {
+    ref = static_cast<int>(std::max_element(votes.begin(), votes.end()) - votes.begin());
+    // Loop neighbours that no longer see the view leave the local map.
+    std::erase_if(loop_neighbours_, [&](int k) { return votes[static_cast<std::size_t>(k)] == 0; });
+  }
+  if (keyframes_.empty() || needKeyframe(r->camera_pose, r->inliers) || relocalized) {
+    const auto tb = std::chrono::steady_clock::now();
+    addKeyframe(std::move(f), frame, *r, votes, out);
+    ref = static_cast<int>(keyframes_.size()) - 1;
+    out.backend_ms = msSince(tb);
+  }
+  stats_.frontend_ms_total += out.frontend_ms;
+  stats_.backend_ms_total += out.backend_ms;
+  ++stats_.tracked_frames;
+  out.camera_pose = last_pose_;  // a loop closure may have corrected it
+  out.body_pose = last_pose_ * camera_.body_to_camera.inverse();
+  const Keyframe& rk = keyframes_[static_cast<std::size_t>(ref)];
+  frames_.push_back({frame.stamp_s, ref, rk.pose.inverse() * last_pose_, out.camera_pose});
+  return out;
+}
+
+void SlamSystem::addKeyframe(FrameFeatures f, const RgbdInput& frame, const RefineResult& r,
+                             const std::vector<int>& votes, FrameResult& out) {
+  Keyframe kf;
+  kf.id = static_cast<int>(keyframes_.size());
+  kf.stamp_s = frame.stamp_s;
+  kf.pose = r.camera_pose;
+  kf.features = std::move(f);
+  const int stride = std::max(1, params_.cloud_stride_px);
+  for (int v = stride / 2; v < frame.depth.rows; v += stride) {
+    const float* row = frame.depth.ptr<float>(v);
+    for (int u = stride / 2; u < frame.depth.cols; u += stride) {
+      if (!camera_.depth.valid(row[u])) continue;
+      kf.cloud.push_back(camera_.intrinsics.backProject(u, v, row[u]).cast<float>());
+    }
+  }
+  if (auto up = imu_.upDirection(frame.stamp_s, 0.1, params_.gravity_mps2)) {
+    kf.up_in_camera = camera_.body_to_camera.orientation.conjugate() * *up;
+  }
+  keyframes_.push_back(std::move(kf));
+  keyframe_inliers_ = r.inliers;
+  stats_.keyframes = static_cast<int>(keyframes_.size());
+  out.keyframe_added = true;
+
+  const auto closure = backend_->addKeyframe(*this, keyframes_.size() - 1, votes, r.covariance);
+  if (!closure) return;
+  // The pose graph moved the keyframes: carry the tracker along with the newest one.
+  const Keyframe& newest = keyframes_.back();
+  last_pose_ = newest.pose;
+  velocity_ = closure->correction.orientation * velocity_;
+  loop_neighbours_ = closure->neighbours;
+  ++stats_.loop_closures;
+  out.loop_closed = true;
+  if (on_loop_closure_) on_loop_closure_(keyframePoses());
+}
+
+std::vector<StampedPose> SlamSystem::keyframePoses() const {
+  std::vector<StampedPose> out;
+  out.reserve(keyframes_.size());
+  for (const auto& k : keyframes_) out.push_back({k.stamp_s, k.pose});
+  return out;
+}
+
+std::vector<Eigen::Vector3f> SlamSystem::keyframeCloudInMap(std::size_t i) const {
+  const Keyframe& kf = keyframes_.at(i);
+  const Eigen::Matrix3f r = kf.pose.orientation.toRotationMatrix().cast<float>();
+  const Eigen::Vector3f t = kf.pose.position.cast<float>();
+  std::vector<Eigen::Vector3f> out;
+  out.reserve(kf.cloud.size());
+  for (const auto& p : kf.cloud) out.push_back(r * p + t);
+  return out;
+}
+
+Trajectory SlamSystem::trajectory() const {
+  Trajectory out;
+  out.reserve(frames_.size());
+  for (const auto& f : frames_)
+    out.push_back({f.stamp_s, keyframes_[static_cast<std::size_t>(f.keyframe)].pose * f.relative});
+  return out;
+}
+
+Trajectory SlamSystem::onlineTrajectory() const {
+  Trajectory out;
+  out.reserve(frames_.size());
+  for (const auto& f : frames_) out.push_back({f.stamp_s, f.online});
+  return out;
+}
+
+}  // namespace morphnav::slam

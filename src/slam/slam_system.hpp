@@ -1,0 +1,172 @@
+#pragma once
+// RGB-D + IMU visual SLAM.
+//
+// Front end (every frame): FAST/ORB corners with depth; the pose predicted from the gyro's
+// rotation and a constant velocity; the local map (the landmarks of the newest keyframes and of
+// keyframes joined to them by loop closures) projected with that prediction and matched near
+// where it lands; robust Gauss-Newton on the reprojection and depth errors; a keyframe when the
+// view has moved on. Without a usable prediction (after a loss, or too few guided matches):
+// exhaustive matching against keyframes and PnP RANSAC (OpenCV), then the same refinement.
+//
+// Back end (every keyframe): a bag-of-words database over the keyframes' descriptors (TF-IDF,
+// vocabulary trained once from the first keyframes); candidates older than `loop.min_age_s` are
+// verified by PnP RANSAC; a verified loop adds a robust edge to the keyframe pose graph, which
+// Ceres optimises with the IMU's gravity as roll/pitch priors; the corrected keyframe poses move
+// their landmarks and clouds, and the tracker continues from the corrected pose.
+//
+// Single-threaded and deterministic: the same frames give the same poses.
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "slam/camera_model.hpp"
+#include "slam/feature_extractor.hpp"
+#include "slam/feature_matcher.hpp"
+#include "slam/imu_buffer.hpp"
+#include "slam/keyframe.hpp"
+#include "slam/pose_refiner.hpp"
+#include "slam/slam_types.hpp"
+
+namespace morphnav::slam {
+
+struct SlamParams {
+  FeatureParams features;
+  RefineParams refine;
+  MatchParams match;
+  double wide_radius_px = 40.0;  ///< guided search radius when the first pass finds too little
+  int min_features = 40;         ///< fewer corners: the view has no texture -> lost
+  int min_depth_features = 25;
+  int min_inliers = 25;          ///< fewer pose inliers -> lost
+
+  // Keyframes
+  double keyframe_translation_m = 0.25;
+  double keyframe_rotation_rad = 0.20;
+  double keyframe_inlier_fraction = 0.5;  ///< of the newest keyframe's inlier count
+  int local_keyframes = 6;                ///< newest keyframes in the local map
+  int cloud_stride_px = 8;                ///< keyframe cloud: every n-th pixel in u and v
+
+  // Loop closure and relocalization
+  bool loop_closure = true;
+  int vocabulary_keyframes = 8;  ///< the vocabulary is trained once this many keyframes exist
+  double loop_min_age_s = 20.0;  ///< a loop candidate is at least this much older
+  int loop_candidates = 3;
+  int loop_min_inliers = 40;
+  int relocalization_min_inliers = 30;
+  double pnp_reprojection_px = 3.0;
+  int pnp_iterations = 200;
+
+  // IMU
+  bool use_gyro = true;
+  bool gravity_prior = true;
+  double gravity_sigma_rad = 0.01;
+  double gravity_mps2 = 9.80665;
+};
+
+enum class TrackingStatus { kTracking, kLost, kRelocalized };
+const char* toString(TrackingStatus s);
+
+struct FrameResult {
+  double stamp_s = 0.0;
+  TrackingStatus status = TrackingStatus::kLost;
+  /// The pose (valid unless status is kLost): optical frame and body frame in map.
+  core::Pose3 camera_pose;
+  core::Pose3 body_pose;
+  /// Covariance of [translation; rotation] of the camera pose, camera frame (right perturbation).
+  Matrix6d covariance = Matrix6d::Identity();
+  int features = 0;
+  int inliers = 0;
+  bool keyframe_added = false;
+  bool loop_closed = false;
+  double frontend_ms = 0.0;  ///< features, matching, pose (the frame-rate part)
+  double backend_ms = 0.0;   ///< keyframe insertion, place recognition, pose graph
+  bool tracked() const { return status != TrackingStatus::kLost; }
+};
+
+struct SlamStats {
+  int frames = 0;
+  int tracked_frames = 0;
+  int tracking_losses = 0;  ///< transitions from tracked to lost
+  int relocalizations = 0;
+  int loop_closures = 0;
+  int keyframes = 0;
+  double frontend_ms_total = 0.0;
+  double backend_ms_total = 0.0;
+};
+
+class SlamSystem {
+ public:
+  /// The map frame is where `initial_body_pose` says the body is at the first frame.
+  SlamSystem(CameraModel camera, SlamParams params = {}, core::Pose3 initial_body_pose = {});
+  ~SlamSystem();
+  SlamSystem(SlamSystem&&) noexcept;
+  SlamSystem& operator=(SlamSystem&&) noexcept;
+
+  /// IMU samples in time order, before the frames they precede.
+  void addImu(const ImuMeasurement& m);
+  /// One frame. Throws std::invalid_argument for an image of the wrong size or type; a frame
+  /// without usable texture or depth is reported lost, never given a pose.
+  FrameResult track(const RgbdInput& frame);
+
+  // --- outputs ---
+  const std::vector<Keyframe>& keyframes() const { return keyframes_; }
+  /// Keyframe `i`'s cloud in the map frame, with its current (corrected) pose.
+  std::vector<Eigen::Vector3f> keyframeCloudInMap(std::size_t i) const;
+  /// Every tracked frame's camera pose, re-expressed through its reference keyframe's corrected
+  /// pose (the best trajectory after loop closures).
+  Trajectory trajectory() const;
+  /// Every tracked frame's camera pose as it was reported at frame time.
+  Trajectory onlineTrajectory() const;
+  const SlamStats& stats() const { return stats_; }
+  /// Called after every loop closure with the corrected keyframe poses (optical frames in map).
+  void setLoopClosureCallback(std::function<void(const std::vector<StampedPose>&)> cb) {
+    on_loop_closure_ = std::move(cb);
+  }
+  const CameraModel& camera() const { return camera_; }
+  const SlamParams& params() const { return params_; }
+
+ private:
+  struct Backend;  // place recognition + pose graph (slam_backend.cpp)
+  struct TrackedFrame {
+    double stamp_s;
+    int keyframe;            ///< reference keyframe
+    core::Pose3 relative;    ///< camera pose in the reference keyframe's frame
+    core::Pose3 online;      ///< camera pose in map as reported
+  };
+
+  std::optional<core::Pose3> predictPose(double stamp_s) const;
+  std::vector<MapPointView> localMap() const;
+  std::optional<RefineResult> trackGuided(const FrameFeatures& f, const core::Pose3& predicted,
+                                          std::vector<int>* keyframe_votes);
+  std::optional<RefineResult> relocalize(const FrameFeatures& f, double stamp_s);
+  /// PnP RANSAC of `f` against keyframe `kf` + refinement against its landmarks.
+  std::optional<RefineResult> poseFromKeyframe(const FrameFeatures& f, std::size_t kf,
+                                               int min_inliers) const;
+  bool needKeyframe(const core::Pose3& pose, int inliers) const;
+  void addKeyframe(FrameFeatures f, const RgbdInput& frame, const RefineResult& r,
+                   const std::vector<int>& votes, FrameResult& out);
+  std::vector<StampedPose> keyframePoses() const;
+
+  CameraModel camera_;
+  SlamParams params_;
+  core::Pose3 initial_body_pose_;
+  FeatureExtractor extractor_;
+  ImuBuffer imu_;
+  std::vector<Keyframe> keyframes_;
+  std::vector<int> loop_neighbours_;  ///< keyframes joined to the newest ones by loops
+  std::unique_ptr<Backend> backend_;
+  std::vector<TrackedFrame> frames_;
+  SlamStats stats_;
+  std::function<void(const std::vector<StampedPose>&)> on_loop_closure_;
+
+  // Tracking state
+  bool lost_ = true;
+  bool ever_tracked_ = false;
+  double last_stamp_ = 0.0;
+  core::Pose3 last_pose_;
+  core::Vec3 velocity_ = core::Vec3::Zero();  ///< camera, map frame, m/s
+  int keyframe_inliers_ = 0;                  ///< inliers when the newest keyframe was made
+};
+
+}  // namespace morphnav::slam

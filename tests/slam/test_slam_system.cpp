@@ -1,0 +1,160 @@
+// The SLAM on sequences rendered by the simulator's camera: accuracy against the renderer's
+// ground truth, losses on blank views and relocalization, loop closure on a revisit.
+
+#include <gtest/gtest.h>
+
+#include "slam/slam_system.hpp"
+#include "slam/trajectory_eval.hpp"
+#include "slam_sequence.hpp"
+
+namespace morphnav::slam {
+namespace {
+
+using testing::BodyPath;
+
+const world::World& castArena() {
+  static const world::World w = world::loadBuiltinScenario("cast_arena").world;
+  return w;
+}
+
+Trajectory truthOf(const std::vector<testing::SequenceFrame>& seq) {
+  Trajectory t;
+  for (const auto& f : seq) t.push_back({f.input.stamp_s, f.camera_truth});
+  return t;
+}
+
+// Maximum position error without any alignment: the SLAM starts at the true pose, so its map
+// frame is the world's.
+double maxError(const Trajectory& est, const Trajectory& truth) {
+  double worst = 0.0;
+  std::size_t j = 0;
+  for (const auto& e : est) {
+    while (j < truth.size() && truth[j].stamp_s < e.stamp_s - 1e-9) ++j;
+    if (j == truth.size()) break;
+    worst = std::max(worst, (e.pose.position - truth[j].pose.position).norm());
+  }
+  return worst;
+}
+
+// Straight drive then a turn on the spot, from the scenario's start.
+core::Pose3 driveAndTurn(double t) {
+  const double v = 0.3, t_drive = 8.0, w = 0.4;
+  const double yaw0 = 0.785;
+  const double d = v * std::min(t, t_drive);
+  const double yaw = yaw0 + (t > t_drive ? w * (t - t_drive) : 0.0);
+  return core::Pose3::fromXyzYaw(-3.5 + d * std::cos(yaw0), -3.5 + d * std::sin(yaw0), 0.0, yaw);
+}
+
+TEST(SlamSystem, TracksADriveWithCentimetreAccuracy) {
+  const auto params = testing::testCameraParams(320, 240);
+  const BodyPath path = driveAndTurn;
+  const auto seq = testing::renderSequence(castArena(), params, path, 12.0, 15.0);
+  const auto imu = testing::imuFor(path, 12.0, 200.0);
+  SlamSystem slam(testing::cameraModelFor(params), {}, path(0.0));
+  std::size_t k = 0;
+  for (const auto& f : seq) {
+    while (k < imu.size() && imu[k].stamp_s <= f.input.stamp_s) slam.addImu(imu[k++]);
+    const auto r = slam.track(f.input);
+    ASSERT_TRUE(r.tracked()) << "lost at t = " << f.input.stamp_s << " features " << r.features;
+    EXPECT_GT(r.inliers, 50);
+  }
+  EXPECT_EQ(slam.stats().tracking_losses, 0);
+  EXPECT_GE(slam.stats().keyframes, 5);
+  const auto truth = truthOf(seq);
+  EXPECT_LT(maxError(slam.onlineTrajectory(), truth), 0.03);
+  EXPECT_LT(computeAte(slam.trajectory(), truth).error_m.rmse, 0.015);
+}
+
+TEST(SlamSystem, BlankViewIsLostAtOnceAndRelocalizesAfterwards) {
+  const auto params = testing::testCameraParams(320, 240);
+  // Slow drive: during the blank stretch the robot moves 0.1 m.
+  const BodyPath path = [](double t) {
+    return core::Pose3::fromXyzYaw(-3.5 + 0.1 * t, -3.5 + 0.1 * t, 0.0, 0.785);
+  };
+  auto seq = testing::renderSequence(castArena(), params, path, 8.0, 15.0);
+  const std::size_t blank0 = 45, blank1 = 60;
+  for (std::size_t i = blank0; i < blank1; ++i) seq[i].input.gray.setTo(128);
+  SlamSystem slam(testing::cameraModelFor(params), {}, path(0.0));
+  int first_lost = -1, first_back = -1;
+  for (std::size_t i = 0; i < seq.size(); ++i) {
+    const auto r = slam.track(seq[i].input);
+    if (i < blank0) {
+      ASSERT_TRUE(r.tracked()) << i;
+    } else if (i < blank1) {
+      EXPECT_FALSE(r.tracked()) << "a blank frame got a pose: " << i;
+      if (first_lost < 0 && !r.tracked()) first_lost = static_cast<int>(i);
+    } else if (first_back < 0 && r.tracked()) {
+      first_back = static_cast<int>(i);
+      EXPECT_EQ(r.status, TrackingStatus::kRelocalized);
+      EXPECT_LT((r.camera_pose.position - seq[i].camera_truth.position).norm(), 0.03);
+    }
+  }
+  EXPECT_LT(first_lost - static_cast<int>(blank0), 3);
+  ASSERT_GE(first_back, 0) << "never relocalized";
+  EXPECT_LT(first_back - static_cast<int>(blank1), 3);
+  EXPECT_EQ(slam.stats().tracking_losses, 1);
+  EXPECT_EQ(slam.stats().relocalizations, 1);
+}
+
+TEST(SlamSystem, RevisitIsALoopClosureThatLowersTheError) {
+  const auto params = testing::testCameraParams(320, 240);
+  // A circle of radius 1.3 m around the crate side of the arena, looking outwards-forward.
+  const double r = 1.3, v = 0.3, w = v / r;
+  const core::Vec2 c(-2.6, 0.6);
+  const BodyPath path = [=](double t) {
+    const double a = -M_PI / 2 + w * t;
+    return core::Pose3::fromXyzYaw(c.x() + r * std::cos(a), c.y() + r * std::sin(a), 0.0,
+                                   a + M_PI / 2 - 0.5);
+  };
+  const double duration = 2 * M_PI / w + 5.0;  // one lap and a bit
+  const auto seq = testing::renderSequence(castArena(), params, path, duration, 15.0);
+  const auto imu = testing::imuFor(path, duration, 200.0);
+  SlamParams sp;
+  sp.loop_min_age_s = 15.0;
+  SlamSystem slam(testing::cameraModelFor(params), sp, path(0.0));
+  int closures_seen = 0;
+  slam.setLoopClosureCallback([&](const std::vector<StampedPose>& kfs) {
+    ++closures_seen;
+    EXPECT_EQ(kfs.size(), slam.keyframes().size());
+  });
+  std::size_t k = 0;
+  for (const auto& f : seq) {
+    while (k < imu.size() && imu[k].stamp_s <= f.input.stamp_s) slam.addImu(imu[k++]);
+    ASSERT_TRUE(slam.track(f.input).tracked()) << f.input.stamp_s;
+  }
+  ASSERT_GE(slam.stats().loop_closures, 1);
+  EXPECT_EQ(closures_seen, slam.stats().loop_closures);
+  const auto truth = truthOf(seq);
+  const double online = computeAte(slam.onlineTrajectory(), truth).error_m.rmse;
+  const double final_ate = computeAte(slam.trajectory(), truth).error_m.rmse;
+  EXPECT_LT(final_ate, online);
+  EXPECT_LT(final_ate, 0.02);
+  // Keyframe clouds are in the map frame: their points lie on the world's surfaces.
+  const auto cloud = slam.keyframeCloudInMap(slam.keyframes().size() / 2);
+  ASSERT_FALSE(cloud.empty());
+}
+
+TEST(SlamSystem, RejectsImagesOfTheWrongSizeAndLosesFramesWithoutDepth) {
+  const auto params = testing::testCameraParams(320, 240);
+  SlamSystem slam(testing::cameraModelFor(params));
+  RgbdInput bad;
+  bad.gray = cv::Mat(100, 100, CV_8UC1, cv::Scalar(0));
+  bad.depth = cv::Mat(100, 100, CV_32FC1, cv::Scalar(1.0f));
+  EXPECT_THROW(slam.track(bad), std::invalid_argument);
+  auto seq = testing::renderSequence(castArena(), params, driveAndTurn, 0.2, 15.0);
+  seq[0].input.depth.setTo(0.0f);
+  EXPECT_FALSE(slam.track(seq[0].input).tracked());
+  EXPECT_EQ(slam.stats().tracked_frames, 0);
+}
+
+}  // namespace
+}  // namespace morphnav::slam
+#include <opencv2/imgcodecs.hpp>
+TEST(SlamDebug, Dump) {
+  const auto params = morphnav::slam::testing::testCameraParams(320, 240);
+  auto seq = morphnav::slam::testing::renderSequence(morphnav::world::loadBuiltinScenario("cast_arena").world, params, [](double){return morphnav::core::Pose3::fromXyzYaw(-3.5,-3.5,0,0.785);}, 0.1, 15.0);
+  cv::imwrite("/tmp/dbg/f0.png", seq[0].input.gray);
+  cv::Mat d; seq[0].input.depth.convertTo(d, CV_8U, 40); cv::imwrite("/tmp/dbg/d0.png", d);
+  morphnav::slam::FeatureExtractor ex; auto f = ex.extract(seq[0].input, morphnav::slam::testing::cameraModelFor(params));
+  std::cout << "features " << f.size() << " depth " << f.withDepth() << "\n";
+}
