@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/config.hpp"
+#include "slam/tum_dataset.hpp"
 
 namespace morphnav::cli {
 
@@ -18,6 +19,9 @@ int runGuarded(const std::function<int()>& body) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const slam::DatasetError& e) {  // a bad or unwritable TUM sequence
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {

@@ -4,6 +4,7 @@
 #include <map>
 
 #include "bench/bench_result.hpp"
+#include "bench/slam_bench.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
 
@@ -19,6 +20,7 @@ const std::map<std::string, std::vector<bench::BenchResult> (*)()>& suites() {
   static const std::map<std::string, std::vector<bench::BenchResult> (*)()> s = {
       {"ground", &bench::runGroundBench},
       {"mmprm", &bench::runMmprmBench},
+      {"slam", &bench::runSlamBench},
   };
   return s;
 }

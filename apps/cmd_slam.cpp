@@ -97,7 +97,8 @@ int runSlam(const SlamArgs& args) {
       {"backend_ms_per_frame", st.frames ? st.backend_ms_total / st.frames : 0.0},
   };
   nlohmann::json lost = nlohmann::json::array();
-  for (const auto& [a, b] : lost_ranges) lost.push_back({a, b});
+  for (const auto& [a, b] : lost_ranges)
+    lost.push_back({a, b});
   summary["lost_frames"] = lost;
   if (!seq.ground_truth.empty() && traj.size() >= 3) {
     const auto ate = slam::computeAte(traj, seq.ground_truth);
@@ -111,7 +112,8 @@ int runSlam(const SlamArgs& args) {
     writeText(out / "trajectory.txt", slam::formatTumTrajectory(traj));
     writeText(out / "trajectory_online.txt", slam::formatTumTrajectory(slam.onlineTrajectory()));
     slam::Trajectory kfs;
-    for (const auto& k : slam.keyframes()) kfs.push_back({k.stamp_s, k.pose});
+    for (const auto& k : slam.keyframes())
+      kfs.push_back({k.stamp_s, k.pose});
     writeText(out / "keyframes.txt", slam::formatTumTrajectory(kfs));
     writeText(out / "slam_summary.json", summary.dump(2) + "\n");
   }

@@ -12,6 +12,9 @@ void registerBenchCommand(CLI::App& app, int& exit_code);
 void registerPlanGroundCommand(CLI::App& app, int& exit_code);
 void registerPlanCommand(CLI::App& app, int& exit_code);
 void registerSimCommand(CLI::App& app, int& exit_code);
+void registerSlamCommand(CLI::App& app, int& exit_code);
 void registerDemoCommand(CLI::App& app, int& exit_code);
+void registerSlamExportCommand(CLI::App& app, int& exit_code);
+void registerSlamEvalCommand(CLI::App& app, int& exit_code);
 
 }  // namespace morphnav::cli

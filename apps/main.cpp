@@ -25,7 +25,10 @@ int runMain(int argc, char** argv) {
   cli::registerPlanGroundCommand(app, exit_code);
   cli::registerPlanCommand(app, exit_code);
   cli::registerSimCommand(app, exit_code);
+  cli::registerSlamCommand(app, exit_code);
   cli::registerDemoCommand(app, exit_code);
+  cli::registerSlamExportCommand(app, exit_code);
+  cli::registerSlamEvalCommand(app, exit_code);
 
   app.parse_complete_callback([&] {
     if (!core::setLogLevel(log_level)) {

@@ -45,6 +45,18 @@ battery:                            # 6S 4000 mAh LiPo: 22.2 V x 4 Ah = 88.8 Wh 
   usable_fraction: 0.8
   reserve_fraction: 0.2             # no take-off below this state of charge
 
+camera:                             # Intel RealSense D455 depth + aligned colour (the M4's camera)
+  width: 640                        # pixels; D455 depth modes 160x120 .. 848x480
+  height: 480
+  rate_hz: 15
+  hfov_rad: 1.5184                  # 87 deg depth field of view
+  vfov_rad: 1.0123                  # 58 deg
+  min_range_m: 0.4                  # D455 ideal range
+  max_range_m: 6.0
+  depth_noise_coeff: 0.002          # sigma(z) = k z^2 (stereo), 1/m: 3.2 cm at 4 m
+  mount_offset_m: [0.35, 0.0, 0.25] # optical centre in body FLU: front of the body
+  mount_pitch_rad: 0.0              # positive looks down
+
 energy:
   hover:
     # Momentum theory: P_ideal = T^1.5 / sqrt(2 rho A), T = m g = 58.84 N,

@@ -146,6 +146,26 @@ void readBattery(const ConfigNode& n, Battery& b) {
   n.finish();
 }
 
+void readCamera(const ConfigNode& n, CameraProfile& c) {
+  c.width = static_cast<int>(n.integer("width", c.width, 160, 848));
+  c.height = static_cast<int>(n.integer("height", c.height, 120, 480));
+  c.rate_hz = n.number("rate_hz", c.rate_hz, Range::between(0.1, 90.0));
+  c.hfov_rad = n.number("hfov_rad", c.hfov_rad, Range::between(0.1, 3.0));
+  c.vfov_rad = n.number("vfov_rad", c.vfov_rad, Range::between(0.1, 3.0));
+  c.min_range_m = n.number("min_range_m", c.min_range_m, Range::positive());
+  c.max_range_m = n.number("max_range_m", c.max_range_m, Range::positive());
+  if (c.max_range_m <= c.min_range_m) {
+    n.fail("max_range_m", "must exceed min_range_m (" + std::to_string(c.min_range_m) + ")");
+  }
+  c.depth_noise_coeff = n.number("depth_noise_coeff", c.depth_noise_coeff, Range::nonNegative());
+  if (n.has("mount_offset_m")) {
+    const auto v = n.numbers("mount_offset_m", 3, Range::between(-5.0, 5.0));
+    c.mount_offset = core::Vec3(v[0], v[1], v[2]);
+  }
+  c.mount_pitch_rad = n.number("mount_pitch_rad", c.mount_pitch_rad, Range::between(-1.5, 1.5));
+  n.finish();
+}
+
 // Reads the optional override `key`; returns true when it was given.
 bool readOverride(const ConfigNode& n, const std::string& key, double& value) {
   if (!n.has(key)) return false;
@@ -214,6 +234,7 @@ RobotProfile loadRobotProfile(const ConfigNode& root) {
   if (auto n = root.optionalChild("ground")) readGround(*n, p.ground);
   if (auto n = root.optionalChild("air")) readAir(*n, p.air);
   if (auto n = root.optionalChild("battery")) readBattery(*n, p.battery);
+  if (auto n = root.optionalChild("camera")) readCamera(*n, p.camera);
   if (auto n = root.optionalChild("energy")) {
     readEnergy(*n, p);
   } else {

@@ -61,6 +61,21 @@ struct Battery {
   double usableJ() const { return capacityJ() * usable_fraction; }
 };
 
+/// The RGB-D camera (Intel RealSense D455 on the M4): what the simulator renders and what SLAM
+/// assumes. Pinhole with the principal point at the image centre; depth is z in metres.
+struct CameraProfile {
+  int width = 640;  ///< pixels (D455 depth modes: 160x120 .. 848x480)
+  int height = 480;
+  double rate_hz = 15.0;
+  double hfov_rad = 1.5184;  ///< 87 deg (D455 depth FOV)
+  double vfov_rad = 1.0123;  ///< 58 deg
+  double min_range_m = 0.4;
+  double max_range_m = 6.0;
+  double depth_noise_coeff = 0.002;  ///< sigma(z) = coeff * z^2, 1/m (3.2 cm at 4 m)
+  core::Vec3 mount_offset = core::Vec3(0.35, 0.0, 0.25);  ///< optical centre in body FLU, m
+  double mount_pitch_rad = 0.0;                           ///< positive looks down
+};
+
 /// Physical parameters from which the default powers are derived.
 struct PowerModelInputs {
   // Hover (momentum theory): P = T^1.5 / sqrt(2 rho A) / (FM * eta_electrical).
@@ -107,6 +122,7 @@ struct RobotProfile {
   Battery battery;
   PowerModelInputs power_inputs;
   PowerFigures power;
+  CameraProfile camera;
 
   const BoxSize& size(LocomotionMode mode) const;
   double weightN() const { return mass * gravity; }

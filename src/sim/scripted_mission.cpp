@@ -9,6 +9,11 @@ using core::Vec3;
 using robot::LocomotionMode;
 
 bool ScriptedMission::run(Simulation& sim, double timeout_s) {
+  return run(sim, timeout_s, {});
+}
+
+bool ScriptedMission::run(Simulation& sim, double timeout_s,
+                          const std::function<bool()>& after_step) {
   const double end = sim.time() + timeout_s;
   while (index_ < steps_.size()) {
     if (sim.failed()) {
@@ -26,6 +31,11 @@ bool ScriptedMission::run(Simulation& sim, double timeout_s) {
     }
     if (!error_.empty()) return false;
     sim.step();
+    if (after_step && !after_step()) {
+      stopped_ = true;
+      error_ = "stopped by the caller in step " + std::to_string(index_);
+      return false;
+    }
   }
   return !sim.failed();
 }

@@ -3,6 +3,7 @@
 // off, fly, land. Not the mission executive (src/mission does planning, policies and failsafes);
 // this exercises the simulator in tests and benchmarks with a mission of realistic length.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,10 @@ class ScriptedMission {
   /// Runs until the script ends, a failure event happens, or `timeout_s` of sim time passes.
   /// Returns true when every step completed without a failure.
   bool run(Simulation& sim, double timeout_s);
+  /// The same, calling `after_step` after every simulation step (e.g. to record sensor data);
+  /// when it returns false the run stops there, stopped() holds and run returns false.
+  bool run(Simulation& sim, double timeout_s, const std::function<bool()>& after_step);
+  bool stopped() const { return stopped_; }
   std::size_t completedSteps() const { return index_; }
   const std::string& error() const { return error_; }
 
@@ -57,6 +62,7 @@ class ScriptedMission {
   std::vector<ScriptStep> steps_;
   std::size_t index_ = 0;
   bool started_ = false;
+  bool stopped_ = false;
   double step_start_s_ = 0.0;
   std::string error_;
 };

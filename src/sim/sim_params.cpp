@@ -99,6 +99,26 @@ void readCamera(const ConfigNode& n, CameraParams& c) {
 
 }  // namespace
 
+CameraParams cameraParamsFromProfile(const robot::CameraProfile& c, CameraParams base) {
+  base.width = c.width;
+  base.height = c.height;
+  base.rate_hz = c.rate_hz;
+  base.hfov_rad = c.hfov_rad;
+  base.vfov_rad = c.vfov_rad;
+  base.min_range_m = c.min_range_m;
+  base.max_range_m = c.max_range_m;
+  base.depth_noise_coeff = c.depth_noise_coeff;
+  base.mount_offset = c.mount_offset;
+  base.mount_pitch_rad = c.mount_pitch_rad;
+  return base;
+}
+
+SimParams simParamsForProfile(const robot::RobotProfile& profile) {
+  SimParams p;
+  p.camera = cameraParamsFromProfile(profile.camera, p.camera);
+  return p;
+}
+
 SimParams loadSimParams(const ConfigNode& n, SimParams p) {
   num(n, "step_s", p.step_s, Range::between(1e-4, 0.05));
   p.seed = static_cast<std::uint64_t>(n.integer("seed", static_cast<std::int64_t>(p.seed), 0,

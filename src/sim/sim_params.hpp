@@ -7,6 +7,7 @@
 
 #include "core/config.hpp"
 #include "core/geometry.hpp"
+#include "robot/robot_profile.hpp"
 
 namespace morphnav::sim {
 
@@ -79,6 +80,9 @@ struct ImuParams {
   core::Vec3 mount_offset = core::Vec3(0.35, 0.0, 0.25);
 };
 
+/// Geometry defaults to the hand-built SimParams{} of unit tests (320x240, cheap); a simulation of
+/// a robot takes resolution, rate, FOV, range, noise and mount from its profile's `camera:`
+/// block instead (simParamsForProfile(), Simulation::fromScenario(scenario)).
 struct CameraParams {
   bool enabled = false;  ///< render frames at rate_hz during step(); off: on demand only
   int width = 320;
@@ -108,6 +112,14 @@ struct SimParams {
   ImuParams imu;
   CameraParams camera;
 };
+
+/// The profile's camera geometry (resolution, rate, FOV, range, depth noise, mount) on top of
+/// `base`, whose simulator-only settings (enabled, noise, threads) are kept.
+CameraParams cameraParamsFromProfile(const robot::CameraProfile& camera, CameraParams base = {});
+
+/// SimParams{} with the camera of `profile`: what a simulation of that robot renders. Pass it
+/// as loadSimParams()'s defaults so that a `sim: camera:` block overrides single keys.
+SimParams simParamsForProfile(const robot::RobotProfile& profile);
 
 /// Reads a `sim:` block (keys and defaults: src/sim/README.md); absent keys keep `defaults`.
 /// Throws core::ConfigError for unknown keys, wrong types and out-of-range values.

@@ -36,6 +36,10 @@ Simulation::Simulation(world::World world, const robot::RobotProfile& profile,
   logRow();
 }
 
+Simulation Simulation::fromScenario(const world::Scenario& scenario) {
+  return fromScenario(scenario, simParamsForProfile(scenario.robot));
+}
+
 Simulation Simulation::fromScenario(const world::Scenario& scenario, SimParams params) {
   return Simulation(scenario.world, scenario.robot, scenario.start, params);
 }

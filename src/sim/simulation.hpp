@@ -36,7 +36,9 @@ class Simulation {
   /// surface below. Throws std::invalid_argument for a bad step or a start inside a solid.
   Simulation(world::World world, const robot::RobotProfile& profile, const core::Pose3& start,
              SimParams params = {});
-  static Simulation fromScenario(const world::Scenario& scenario, SimParams params = {});
+  /// With the scenario robot's camera (simParamsForProfile(scenario.robot)).
+  static Simulation fromScenario(const world::Scenario& scenario);
+  static Simulation fromScenario(const world::Scenario& scenario, SimParams params);
 
   // --- time ---
   core::SimClock& clock() { return clock_; }

@@ -16,11 +16,11 @@ void checkFrame(const RgbdInput& f, const CameraModel& cam) {
   if (f.gray.type() != CV_8UC1) throw std::invalid_argument("grey image is not 8-bit, 1 channel");
   if (f.depth.type() != CV_32FC1) throw std::invalid_argument("depth image is not CV_32FC1");
   if (f.gray.cols != k.width || f.gray.rows != k.height || f.depth.size() != f.gray.size()) {
-    throw std::invalid_argument(
-        "image size " + std::to_string(f.gray.cols) + "x" + std::to_string(f.gray.rows) +
-        " (depth " + std::to_string(f.depth.cols) + "x" + std::to_string(f.depth.rows) +
-        ") does not match the camera's " + std::to_string(k.width) + "x" +
-        std::to_string(k.height));
+    throw std::invalid_argument("image size " + std::to_string(f.gray.cols) + "x" +
+                                std::to_string(f.gray.rows) + " (depth " +
+                                std::to_string(f.depth.cols) + "x" + std::to_string(f.depth.rows) +
+                                ") does not match the camera's " + std::to_string(k.width) + "x" +
+                                std::to_string(k.height));
   }
 }
 
@@ -46,15 +46,22 @@ float cornerDepth(const cv::Mat& depth, int u, int v, const DepthModel& model, d
 
 }  // namespace
 
+float depthAtCorner(const cv::Mat& depth, double u, double v, const DepthModel& model,
+                    double edge_fraction) {
+  const int iu = static_cast<int>(std::lround(u)), iv = static_cast<int>(std::lround(v));
+  if (iu < 1 || iv < 1 || iu >= depth.cols - 1 || iv >= depth.rows - 1) return 0.0f;
+  return cornerDepth(depth, iu, iv, model, edge_fraction);
+}
+
 std::size_t FrameFeatures::withDepth() const {
-  return static_cast<std::size_t>(std::count_if(depth.begin(), depth.end(),
-                                                [](float z) { return z > 0.0f; }));
+  return static_cast<std::size_t>(
+      std::count_if(depth.begin(), depth.end(), [](float z) { return z > 0.0f; }));
 }
 
 FeatureExtractor::FeatureExtractor(FeatureParams params)
     : params_(params),
-      orb_(cv::ORB::create(params.max_features, 1.2f, 1, kBorderPx, 0, 2, cv::ORB::HARRIS_SCORE,
-                           31, params.fast_threshold)) {}
+      orb_(cv::ORB::create(params.max_features, 1.2f, 1, kBorderPx, 0, 2, cv::ORB::HARRIS_SCORE, 31,
+                           params.fast_threshold)) {}
 
 FrameFeatures FeatureExtractor::extract(const RgbdInput& frame, const CameraModel& camera) const {
   checkFrame(frame, camera);
@@ -79,17 +86,15 @@ FrameFeatures FeatureExtractor::extract(const RgbdInput& frame, const CameraMode
   kept.reserve(static_cast<std::size_t>(params_.max_features));
   for (auto& c : cells) {
     const auto n = std::min<std::size_t>(c.size(), static_cast<std::size_t>(params_.per_cell));
-    std::partial_sort(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(n), c.end(),
-                      [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
-                        return a.response > b.response;
-                      });
+    std::partial_sort(
+        c.begin(), c.begin() + static_cast<std::ptrdiff_t>(n), c.end(),
+        [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
     kept.insert(kept.end(), c.begin(), c.begin() + static_cast<std::ptrdiff_t>(n));
   }
   if (static_cast<int>(kept.size()) > params_.max_features) {
-    std::nth_element(kept.begin(), kept.begin() + params_.max_features, kept.end(),
-                     [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
-                       return a.response > b.response;
-                     });
+    std::nth_element(
+        kept.begin(), kept.begin() + params_.max_features, kept.end(),
+        [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
     kept.resize(static_cast<std::size_t>(params_.max_features));
   }
   for (auto& kp : kept) {

@@ -20,8 +20,8 @@ namespace morphnav::slam {
 
 struct FeatureParams {
   int fast_threshold = 5;  ///< grey levels; the sim's tile edges give 10-120, its noise +-2
-  int cell_px = 32;         ///< grid cell edge
-  int per_cell = 6;         ///< strongest corners kept per cell
+  int cell_px = 32;        ///< grid cell edge
+  int per_cell = 6;        ///< strongest corners kept per cell
   int max_features = 900;
   /// A corner whose inverse depth bends by more than this fraction across its 3x3 neighbourhood
   /// (beyond the depth noise) sits on a silhouette, where foreground and background mix: its
@@ -40,14 +40,20 @@ inline int hammingDistance(const std::uint8_t* a, const std::uint8_t* b) {
 /// The features of one frame. Index i refers to the same feature in every vector.
 struct FrameFeatures {
   std::vector<cv::KeyPoint> keypoints;
-  cv::Mat descriptors;               ///< N x 32, CV_8UC1 (rows are 8-byte aligned)
-  std::vector<float> depth;          ///< metres, 0 when the depth is missing or unreliable
-  std::vector<core::Vec3> points;    ///< optical frame; valid where depth > 0
+  cv::Mat descriptors;             ///< N x 32, CV_8UC1 (rows are 8-byte aligned)
+  std::vector<float> depth;        ///< metres, 0 when the depth is missing or unreliable
+  std::vector<core::Vec3> points;  ///< optical frame; valid where depth > 0
   std::size_t size() const { return keypoints.size(); }
   std::size_t withDepth() const;
-  const std::uint8_t* descriptor(std::size_t i) const { return descriptors.ptr<std::uint8_t>(
-      static_cast<int>(i)); }
+  const std::uint8_t* descriptor(std::size_t i) const {
+    return descriptors.ptr<std::uint8_t>(static_cast<int>(i));
+  }
 };
+
+/// Depth at pixel (u, v) (rounded), or 0 when missing, out of range or on a silhouette (see
+/// FeatureParams::depth_edge_fraction). The 1-pixel border has no depth.
+float depthAtCorner(const cv::Mat& depth, double u, double v, const DepthModel& model,
+                    double edge_fraction);
 
 class FeatureExtractor {
  public:

@@ -20,8 +20,8 @@ FeatureGrid::FeatureGrid(const FrameFeatures& f, int width, int height, int cell
 
 std::vector<PointMatch> matchByProjection(const std::vector<MapPointView>& points,
                                           const FrameFeatures& frame, const FeatureGrid& grid,
-                                          const core::Pose3& camera_pose,
-                                          const CameraModel& camera, const MatchParams& params) {
+                                          const core::Pose3& camera_pose, const CameraModel& camera,
+                                          const MatchParams& params) {
   const Eigen::Matrix3d r_cw = camera_pose.orientation.conjugate().toRotationMatrix();
   const core::Vec3 t_cw = -(r_cw * camera_pose.position);
   const double r2 = params.radius_px * params.radius_px;
@@ -39,8 +39,8 @@ std::vector<PointMatch> matchByProjection(const std::vector<MapPointView>& point
       if (du * du + dv * dv > r2) return;
       const float z = frame.depth[static_cast<std::size_t>(fi)];
       if (z > 0.0f && std::abs(z - pc.z()) > depth_tol) return;
-      const int d = hammingDistance(points[pi].descriptor, frame.descriptor(
-                                                               static_cast<std::size_t>(fi)));
+      const int d =
+          hammingDistance(points[pi].descriptor, frame.descriptor(static_cast<std::size_t>(fi)));
       if (d < d1) {
         d2 = d1;
         d1 = d;

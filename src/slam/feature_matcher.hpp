@@ -23,8 +23,8 @@ struct MapPointView {
 
 struct MatchParams {
   double radius_px = 12.0;
-  int max_distance = 64;       ///< of 256 bits
-  double ratio = 0.85;         ///< best / second best (different corners) must be below this
+  int max_distance = 64;         ///< of 256 bits
+  double ratio = 0.85;           ///< best / second best (different corners) must be below this
   double max_depth_diff = 0.15;  ///< m, plus 3 sigma of the depth noise; skipped without depth
 };
 
@@ -46,7 +46,8 @@ class FeatureGrid {
     const int r1 = std::min(rows_ - 1, static_cast<int>((v + r) / cell_));
     for (int row = r0; row <= r1; ++row)
       for (int col = c0; col <= c1; ++col)
-        for (int i : cells_[static_cast<std::size_t>(row * cols_ + col)]) fn(i);
+        for (int i : cells_[static_cast<std::size_t>(row * cols_ + col)])
+          fn(i);
   }
 
  private:
@@ -57,8 +58,8 @@ class FeatureGrid {
 /// One match per frame corner (the closest descriptor wins a conflict).
 std::vector<PointMatch> matchByProjection(const std::vector<MapPointView>& points,
                                           const FrameFeatures& frame, const FeatureGrid& grid,
-                                          const core::Pose3& camera_pose,
-                                          const CameraModel& camera, const MatchParams& params);
+                                          const core::Pose3& camera_pose, const CameraModel& camera,
+                                          const MatchParams& params);
 
 /// Exhaustive matching of `query` against `train` with the ratio test and mutual uniqueness;
 /// PointMatch::point indexes `train`. With `train_needs_depth`, train corners without depth are

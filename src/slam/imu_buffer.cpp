@@ -9,7 +9,8 @@ bool ImuBuffer::add(const ImuMeasurement& m) {
   if (!std::isfinite(m.stamp_s) || !m.accel.allFinite() || !m.gyro.allFinite()) return false;
   if (!samples_.empty() && m.stamp_s <= samples_.back().stamp_s) return false;
   samples_.push_back(m);
-  while (samples_.front().stamp_s < m.stamp_s - keep_s_) samples_.pop_front();
+  while (samples_.front().stamp_s < m.stamp_s - keep_s_)
+    samples_.pop_front();
   return true;
 }
 

@@ -16,8 +16,9 @@ Eigen::Matrix3d skew(const core::Vec3& v) {
   return m;
 }
 
-// Whitened residual (pixel, pixel, depth; the depth row is zero without depth) and its Jacobian w.r.t. a left perturbation
-// [rho; phi] of T_cw (p_c -> p_c + rho + phi x p_c). Returns the row count, 0 behind the camera.
+// Whitened residual (pixel, pixel, depth; the depth row is zero without depth) and its Jacobian
+// w.r.t. a left perturbation [rho; phi] of T_cw (p_c -> p_c + rho + phi x p_c). Returns the row
+// count, 0 behind the camera.
 int residual(const Correspondence& c, const Eigen::Matrix3d& r_cw, const core::Vec3& t_cw,
              const PinholeIntrinsics& k, const DepthModel& dm, const RefineParams& p,
              Eigen::Vector3d& res, Matrix36& jac) {

@@ -37,10 +37,10 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
 struct RefineResult {
   bool ok = false;
-  core::Pose3 camera_pose;    ///< optical frame in map
-  std::vector<char> inlier;   ///< per correspondence
+  core::Pose3 camera_pose;   ///< optical frame in map
+  std::vector<char> inlier;  ///< per correspondence
   int inliers = 0;
-  double rms_px = 0.0;        ///< reprojection RMS over the inliers
+  double rms_px = 0.0;  ///< reprojection RMS over the inliers
   /// Covariance of the pose error [translation; rotation] in the camera frame (a right
   /// perturbation of camera_pose), from the inverse Gauss-Newton Hessian.
   Matrix6d covariance = Matrix6d::Identity();

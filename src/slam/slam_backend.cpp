@@ -74,9 +74,10 @@ std::optional<LoopClosure> SlamSystem::Backend::addKeyframe(SlamSystem& s, std::
 
   // Candidates: keyframes at least loop_min_age_s older, not already in the local map.
   int max_entry = 0;
-  while (max_entry < database.size() &&
-         kfs[static_cast<std::size_t>(entry_keyframe[static_cast<std::size_t>(max_entry)])]
-                 .stamp_s <= kf.stamp_s - params.loop_min_age_s) {
+  while (
+      max_entry < database.size() &&
+      kfs[static_cast<std::size_t>(entry_keyframe[static_cast<std::size_t>(max_entry)])].stamp_s <=
+          kf.stamp_s - params.loop_min_age_s) {
     ++max_entry;
   }
   std::optional<LoopClosure> closure;
@@ -84,10 +85,9 @@ std::optional<LoopClosure> SlamSystem::Backend::addKeyframe(SlamSystem& s, std::
     const auto matches = database.query(bow, params.loop_candidates, max_entry);
     for (const auto& m : matches) {
       const auto c = static_cast<std::size_t>(entry_keyframe[static_cast<std::size_t>(m.entry)]);
-      const bool in_local_map =
-          (c < votes.size() && votes[c] > 0) ||
-          std::find(s.loop_neighbours_.begin(), s.loop_neighbours_.end(), static_cast<int>(c)) !=
-              s.loop_neighbours_.end();
+      const bool in_local_map = (c < votes.size() && votes[c] > 0) ||
+                                std::find(s.loop_neighbours_.begin(), s.loop_neighbours_.end(),
+                                          static_cast<int>(c)) != s.loop_neighbours_.end();
       if (in_local_map) break;  // the tracker already uses that place: nothing to close
       const auto r = s.poseFromKeyframe(kf.features, c, params.loop_min_inliers);
       if (!r) continue;
@@ -96,7 +96,8 @@ std::optional<LoopClosure> SlamSystem::Backend::addKeyframe(SlamSystem& s, std::
       graph.addEdge(static_cast<int>(c), node, relative, informationFrom(r->covariance), true);
       const core::Pose3 before = kf.pose;
       graph.optimize();
-      for (std::size_t i = 0; i < kfs.size(); ++i) kfs[i].pose = graph.pose(static_cast<int>(i));
+      for (std::size_t i = 0; i < kfs.size(); ++i)
+        kfs[i].pose = graph.pose(static_cast<int>(i));
       closure = LoopClosure{};
       closure->correction = kf.pose * before.inverse();
       for (int d = -2; d <= 2; ++d) {

@@ -25,15 +25,15 @@ struct SlamSystem::Backend {
                                            double stamp_s) const;
   /// Adds keyframe `k` (already in s.keyframes_) to the graph and the database, looks for a
   /// loop; on a verified loop optimises the graph, writes the corrected poses back.
-  std::optional<LoopClosure> addKeyframe(SlamSystem& s, std::size_t k, const std::vector<int>& votes,
-                                         const Matrix6d& covariance);
+  std::optional<LoopClosure> addKeyframe(SlamSystem& s, std::size_t k,
+                                         const std::vector<int>& votes, const Matrix6d& covariance);
 
   SlamParams params;
   PoseGraph graph;
   std::optional<BowVocabulary> vocabulary;
   BowDatabase database;
-  std::vector<BowVector> bows;       ///< per keyframe, once the vocabulary exists
-  std::vector<int> entry_keyframe;   ///< database entry -> keyframe index
+  std::vector<BowVector> bows;      ///< per keyframe, once the vocabulary exists
+  std::vector<int> entry_keyframe;  ///< database entry -> keyframe index
 };
 
 }  // namespace morphnav::slam

@@ -9,6 +9,7 @@
 #include <set>
 
 #include <opencv2/calib3d.hpp>
+#include <opencv2/video/tracking.hpp>
 
 #include "slam/slam_backend.hpp"
 
@@ -27,9 +28,12 @@ double rotationAngle(const core::Quat& q) {
 
 const char* toString(TrackingStatus s) {
   switch (s) {
-    case TrackingStatus::kTracking: return "tracking";
-    case TrackingStatus::kLost: return "lost";
-    case TrackingStatus::kRelocalized: return "relocalized";
+    case TrackingStatus::kTracking:
+      return "tracking";
+    case TrackingStatus::kLost:
+      return "lost";
+    case TrackingStatus::kRelocalized:
+      return "relocalized";
   }
   return "?";
 }
@@ -45,7 +49,9 @@ SlamSystem::~SlamSystem() = default;
 SlamSystem::SlamSystem(SlamSystem&&) noexcept = default;
 SlamSystem& SlamSystem::operator=(SlamSystem&&) noexcept = default;
 
-void SlamSystem::addImu(const ImuMeasurement& m) { imu_.add(m); }
+void SlamSystem::addImu(const ImuMeasurement& m) {
+  imu_.add(m);
+}
 
 std::optional<core::Pose3> SlamSystem::predictPose(double stamp_s) const {
   const double dt = stamp_s - last_stamp_;
@@ -63,7 +69,8 @@ std::optional<core::Pose3> SlamSystem::predictPose(double stamp_s) const {
 std::vector<MapPointView> SlamSystem::localMap() const {
   std::set<int> kfs(loop_neighbours_.begin(), loop_neighbours_.end());
   const int n = static_cast<int>(keyframes_.size());
-  for (int i = std::max(0, n - params_.local_keyframes); i < n; ++i) kfs.insert(i);
+  for (int i = std::max(0, n - params_.local_keyframes); i < n; ++i)
+    kfs.insert(i);
   std::vector<MapPointView> pts;
   for (int k : kfs) {
     const Keyframe& kf = keyframes_[static_cast<std::size_t>(k)];
@@ -75,33 +82,98 @@ std::vector<MapPointView> SlamSystem::localMap() const {
   return pts;
 }
 
-std::optional<RefineResult> SlamSystem::trackGuided(const FrameFeatures& f,
+std::optional<RefineResult> SlamSystem::trackGuided(const FrameFeatures& f, const cv::Mat& gray,
+                                                    const cv::Mat& depth,
                                                     const core::Pose3& predicted,
                                                     std::vector<int>* votes) {
   const auto pts = localMap();
+  struct Source {
+    int keyframe, feature;
+    cv::Point2f pixel;
+  };
+  std::vector<Correspondence> corr;
+  std::vector<Source> src;
+  std::set<std::pair<int, int>> used;  // landmarks already observed in this frame
+
+  // 1. Landmarks of the previous frame, followed by optical flow from their predicted pixels.
+  std::vector<cv::Mat> pyramid;
+  const cv::Size win(params_.flow_window_px, params_.flow_window_px);
+  if (params_.optical_flow) cv::buildOpticalFlowPyramid(gray, pyramid, win, params_.flow_levels);
+  if (params_.optical_flow && !flow_tracks_.empty() && !prev_pyramid_.empty()) {
+    std::set<int> local;
+    for (const auto& p : pts)
+      local.insert(p.keyframe);
+    std::vector<cv::Point2f> prev, next;
+    std::vector<const FlowTrack*> tracks;
+    for (const auto& t : flow_tracks_) {
+      if (!local.count(t.keyframe)) continue;
+      const Keyframe& kf = keyframes_[static_cast<std::size_t>(t.keyframe)];
+      const core::Vec3 pw = kf.pointInMap(static_cast<std::size_t>(t.feature));
+      const auto px = camera_.intrinsics.project(predicted.inverse().transform(pw));
+      if (!px || !camera_.intrinsics.inImage(*px, 2.0)) continue;
+      prev.push_back(t.pixel);
+      next.emplace_back(static_cast<float>(px->x()), static_cast<float>(px->y()));
+      tracks.push_back(&t);
+    }
+    if (!prev.empty()) {
+      std::vector<unsigned char> status;
+      std::vector<float> err;
+      cv::calcOpticalFlowPyrLK(prev_pyramid_, pyramid, prev, next, status, err, win,
+                               params_.flow_levels,
+                               cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
+                                                params_.flow_iterations, 0.03),
+                               cv::OPTFLOW_USE_INITIAL_FLOW);
+      for (std::size_t i = 0; i < prev.size(); ++i) {
+        if (!status[i] || !camera_.intrinsics.inImage({next[i].x, next[i].y}, 2.0)) continue;
+        const FlowTrack& t = *tracks[i];
+        const Keyframe& kf = keyframes_[static_cast<std::size_t>(t.keyframe)];
+        corr.push_back({kf.pointInMap(static_cast<std::size_t>(t.feature)),
+                        {next[i].x, next[i].y},
+                        depthAtCorner(depth, next[i].x, next[i].y, camera_.depth,
+                                      params_.features.depth_edge_fraction)});
+        src.push_back({t.keyframe, t.feature, next[i]});
+        used.insert({t.keyframe, t.feature});
+      }
+    }
+  }
+
+  // 2. The rest of the local map, matched by descriptor near where it projects.
+  std::vector<MapPointView> rest;
+  rest.reserve(pts.size());
+  for (const auto& p : pts)
+    if (!used.count({p.keyframe, p.feature})) rest.push_back(p);
   const FeatureGrid grid(f, camera_.intrinsics.width, camera_.intrinsics.height);
-  auto matches = matchByProjection(pts, f, grid, predicted, camera_, params_.match);
-  if (static_cast<int>(matches.size()) < 2 * params_.min_inliers) {
+  auto matches = matchByProjection(rest, f, grid, predicted, camera_, params_.match);
+  if (static_cast<int>(matches.size() + corr.size()) < 2 * params_.min_inliers) {
     MatchParams wide = params_.match;
     wide.radius_px = params_.wide_radius_px;
-    matches = matchByProjection(pts, f, grid, predicted, camera_, wide);
+    matches = matchByProjection(rest, f, grid, predicted, camera_, wide);
   }
-  if (getenv("SLAM_DEBUG")) fprintf(stderr, "pts %zu matches %zu\n", pts.size(), matches.size());
-  if (static_cast<int>(matches.size()) < params_.min_inliers) return std::nullopt;
-  std::vector<Correspondence> corr;
-  corr.reserve(matches.size());
   for (const auto& m : matches) {
     const auto fi = static_cast<std::size_t>(m.feature);
-    corr.push_back({pts[static_cast<std::size_t>(m.point)].point_map,
-                    {f.keypoints[fi].pt.x, f.keypoints[fi].pt.y},
-                    f.depth[fi]});
+    const auto& p = rest[static_cast<std::size_t>(m.point)];
+    corr.push_back({p.point_map, {f.keypoints[fi].pt.x, f.keypoints[fi].pt.y}, f.depth[fi]});
+    src.push_back({p.keyframe, p.feature, f.keypoints[fi].pt});
   }
+  if (static_cast<int>(corr.size()) < params_.min_inliers) return std::nullopt;
   auto r = refinePose(corr, camera_.intrinsics, camera_.depth, predicted, params_.refine);
-  if (getenv("SLAM_DEBUG")) fprintf(stderr, "ok %d inliers %d\n", r.ok, r.inliers);
   if (!r.ok || r.inliers < params_.min_inliers) return std::nullopt;
+  prev_pyramid_ = std::move(pyramid);
   votes->assign(keyframes_.size(), 0);
-  for (std::size_t i = 0; i < matches.size(); ++i)
-    if (r.inlier[i]) ++(*votes)[static_cast<std::size_t>(pts[matches[i].point].keyframe)];
+  flow_tracks_.clear();
+  // One flow track per 4x4-pixel cell: keyframes share landmarks, and following the same
+  // corner twice costs flow time without adding information.
+  const int cw = camera_.intrinsics.width / 4 + 1;
+  std::vector<char> taken(static_cast<std::size_t>(cw * (camera_.intrinsics.height / 4 + 1)), 0);
+  for (std::size_t i = 0; i < corr.size(); ++i) {
+    if (!r.inlier[i]) continue;
+    ++(*votes)[static_cast<std::size_t>(src[i].keyframe)];
+    const auto cell = static_cast<std::size_t>(static_cast<int>(src[i].pixel.y / 4) * cw +
+                                               static_cast<int>(src[i].pixel.x / 4));
+    if (cell >= taken.size() || taken[cell]) continue;
+    taken[cell] = 1;
+    flow_tracks_.push_back({src[i].keyframe, src[i].feature, src[i].pixel});
+  }
   return r;
 }
 
@@ -134,7 +206,8 @@ std::optional<RefineResult> SlamSystem::poseFromKeyframe(const FrameFeatures& f,
   cv::Rodrigues(rvec, rmat);
   Eigen::Matrix3d r_c_kf;
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) r_c_kf(i, j) = rmat.at<double>(i, j);
+    for (int j = 0; j < 3; ++j)
+      r_c_kf(i, j) = rmat.at<double>(i, j);
   const core::Vec3 t_c_kf(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
   const core::Pose3 c_in_kf = core::Pose3{t_c_kf, core::Quat(r_c_kf)}.inverse();
   const core::Pose3 guess = kf.pose * c_in_kf;
@@ -194,14 +267,20 @@ FrameResult SlamSystem::track(const RgbdInput& frame) {
       init.covariance = Matrix6d::Identity() * 1e-8;
       r = init;
     } else if (!lost_) {
-      r = trackGuided(f, *predictPose(frame.stamp_s), &votes);
-      if (!r) r = relocalize(f, frame.stamp_s);
+      r = trackGuided(f, frame.gray, frame.depth, *predictPose(frame.stamp_s), &votes);
+      if (!r) {
+        flow_tracks_.clear();  // they and the stored pyramid belong to an older frame now
+        prev_pyramid_.clear();
+        r = relocalize(f, frame.stamp_s);
+      }
     } else {
       r = relocalize(f, frame.stamp_s);
       relocalized = r.has_value();
     }
   }
   if (!r) {
+    flow_tracks_.clear();
+    prev_pyramid_.clear();
     if (!lost_) ++stats_.tracking_losses;
     lost_ = true;
     velocity_.setZero();
@@ -287,7 +366,8 @@ void SlamSystem::addKeyframe(FrameFeatures f, const RgbdInput& frame, const Refi
 std::vector<StampedPose> SlamSystem::keyframePoses() const {
   std::vector<StampedPose> out;
   out.reserve(keyframes_.size());
-  for (const auto& k : keyframes_) out.push_back({k.stamp_s, k.pose});
+  for (const auto& k : keyframes_)
+    out.push_back({k.stamp_s, k.pose});
   return out;
 }
 
@@ -297,7 +377,8 @@ std::vector<Eigen::Vector3f> SlamSystem::keyframeCloudInMap(std::size_t i) const
   const Eigen::Vector3f t = kf.pose.position.cast<float>();
   std::vector<Eigen::Vector3f> out;
   out.reserve(kf.cloud.size());
-  for (const auto& p : kf.cloud) out.push_back(r * p + t);
+  for (const auto& p : kf.cloud)
+    out.push_back(r * p + t);
   return out;
 }
 
@@ -312,7 +393,8 @@ Trajectory SlamSystem::trajectory() const {
 Trajectory SlamSystem::onlineTrajectory() const {
   Trajectory out;
   out.reserve(frames_.size());
-  for (const auto& f : frames_) out.push_back({f.stamp_s, f.online});
+  for (const auto& f : frames_)
+    out.push_back({f.stamp_s, f.online});
   return out;
 }
 

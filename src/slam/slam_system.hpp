@@ -36,9 +36,18 @@ struct SlamParams {
   RefineParams refine;
   MatchParams match;
   double wide_radius_px = 40.0;  ///< guided search radius when the first pass finds too little
-  int min_features = 40;         ///< fewer corners: the view has no texture -> lost
+  /// Landmarks matched in the previous frame are followed into this one by pyramidal
+  /// Lucas-Kanade flow from their predicted pixels (sub-pixel, and robust to the perspective
+  /// change that alters descriptors of the floor seen at a grazing angle).
+  bool optical_flow = true;
+  /// Window and pyramid levels above the image (the prediction leaves a few pixels of flow):
+  /// 15 px and 1 level cost ~2 ms at 640x480; OpenCV's default 21 px and 3 levels ~7 ms.
+  int flow_window_px = 15;
+  int flow_levels = 1;
+  int flow_iterations = 10;
+  int min_features = 40;  ///< fewer corners: the view has no texture -> lost
   int min_depth_features = 25;
-  int min_inliers = 25;          ///< fewer pose inliers -> lost
+  int min_inliers = 25;  ///< fewer pose inliers -> lost
 
   // Keyframes
   double keyframe_translation_m = 0.25;
@@ -130,14 +139,15 @@ class SlamSystem {
   struct Backend;  // place recognition + pose graph (slam_backend.cpp)
   struct TrackedFrame {
     double stamp_s;
-    int keyframe;            ///< reference keyframe
-    core::Pose3 relative;    ///< camera pose in the reference keyframe's frame
-    core::Pose3 online;      ///< camera pose in map as reported
+    int keyframe;          ///< reference keyframe
+    core::Pose3 relative;  ///< camera pose in the reference keyframe's frame
+    core::Pose3 online;    ///< camera pose in map as reported
   };
 
   std::optional<core::Pose3> predictPose(double stamp_s) const;
   std::vector<MapPointView> localMap() const;
-  std::optional<RefineResult> trackGuided(const FrameFeatures& f, const core::Pose3& predicted,
+  std::optional<RefineResult> trackGuided(const FrameFeatures& f, const cv::Mat& gray,
+                                          const cv::Mat& depth, const core::Pose3& predicted,
                                           std::vector<int>* keyframe_votes);
   std::optional<RefineResult> relocalize(const FrameFeatures& f, double stamp_s);
   /// PnP RANSAC of `f` against keyframe `kf` + refinement against its landmarks.
@@ -161,6 +171,12 @@ class SlamSystem {
   std::function<void(const std::vector<StampedPose>&)> on_loop_closure_;
 
   // Tracking state
+  struct FlowTrack {
+    int keyframe, feature;  ///< the landmark
+    cv::Point2f pixel;      ///< where it was seen in the previous frame
+  };
+  std::vector<FlowTrack> flow_tracks_;  ///< the previous frame's inlier landmarks
+  std::vector<cv::Mat> prev_pyramid_;   ///< the previous frame's image pyramid (flow)
   bool lost_ = true;
   bool ever_tracked_ = false;
   double last_stamp_ = 0.0;

@@ -60,3 +60,47 @@ TEST(RobotProfile, ChangingAnInputChangesTheDerivedPower) {
       "robot: {name: x, mass_kg: 6.0}\nenergy:\n  hover: {figure_of_merit: 0.5}\n", "fm.yaml"));
   EXPECT_NEAR(p.power.hover_power_w, p.idealHoverPowerW() / (0.5 * 0.85), 1e-9);
 }
+
+TEST(RobotProfile, CameraBlockHasD455DefaultsAndStrictKeys) {
+  const auto p = robot::builtinM4Profile();
+  EXPECT_EQ(p.camera.width, 640);
+  EXPECT_EQ(p.camera.height, 480);
+  EXPECT_DOUBLE_EQ(p.camera.rate_hz, 15.0);
+  EXPECT_NEAR(p.camera.hfov_rad, 87.0 * M_PI / 180.0, 1e-4);
+  EXPECT_NEAR(p.camera.vfov_rad, 58.0 * M_PI / 180.0, 1e-4);
+  EXPECT_DOUBLE_EQ(p.camera.min_range_m, 0.4);
+  EXPECT_DOUBLE_EQ(p.camera.max_range_m, 6.0);
+  EXPECT_DOUBLE_EQ(p.camera.depth_noise_coeff, 0.002);
+  EXPECT_EQ(p.camera.mount_offset, core::Vec3(0.35, 0.0, 0.25));
+
+  const auto ok = robot::loadRobotProfile(core::ConfigNode::loadString(
+      "robot: {name: x, mass_kg: 6.0}\ncamera:\n  width: 320\n  mount_pitch_rad: 0.2\n", "c.yaml"));
+  EXPECT_EQ(ok.camera.width, 320);
+  EXPECT_EQ(ok.camera.height, 480);  // default kept
+  EXPECT_DOUBLE_EQ(ok.camera.mount_pitch_rad, 0.2);
+
+  struct Case {
+    const char* block;
+    const char* key;
+    int line;
+  } cases[] = {
+      {"  widht: 640\n", "camera.widht", 4},                           // unknown key
+      {"  width: 2000\n", "camera.width", 4},                          // out of range
+      {"  hfov_rad: wide\n", "camera.hfov_rad", 4},                    // wrong type
+      {"  max_range_m: 0.3\n", "camera.max_range_m", 4},               // below min_range_m
+      {"  mount_offset_m: [0.3, 0.1]\n", "camera.mount_offset_m", 4},  // wrong length
+      {"  depth_noise_coeff: .nan\n", "camera.depth_noise_coeff", 4},
+  };
+  for (const auto& c : cases) {
+    const std::string yaml =
+        std::string("robot: {name: x, mass_kg: 6.0}\n# camera\ncamera:\n") + c.block;
+    try {
+      robot::loadRobotProfile(core::ConfigNode::loadString(yaml, "bad_camera.yaml"));
+      ADD_FAILURE() << "accepted " << c.block;
+    } catch (const core::ConfigError& e) {
+      EXPECT_EQ(e.keyPath(), c.key) << e.what();
+      EXPECT_EQ(e.line(), c.line) << e.what();
+      EXPECT_EQ(e.file(), "bad_camera.yaml");
+    }
+  }
+}

@@ -64,8 +64,8 @@ inline std::vector<SequenceFrame> renderSequence(const world::World& world,
 }
 
 /// Noise-free IMU at `rate_hz` from the path's derivatives (central differences).
-inline std::vector<ImuMeasurement> imuFor(const BodyPath& path, double duration_s,
-                                          double rate_hz, double gravity = 9.80665) {
+inline std::vector<ImuMeasurement> imuFor(const BodyPath& path, double duration_s, double rate_hz,
+                                          double gravity = 9.80665) {
   std::vector<ImuMeasurement> out;
   const double h = 1e-3;
   for (int i = 1; i <= static_cast<int>(duration_s * rate_hz); ++i) {

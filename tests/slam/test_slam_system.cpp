@@ -19,7 +19,8 @@ const world::World& castArena() {
 
 Trajectory truthOf(const std::vector<testing::SequenceFrame>& seq) {
   Trajectory t;
-  for (const auto& f : seq) t.push_back({f.input.stamp_s, f.camera_truth});
+  for (const auto& f : seq)
+    t.push_back({f.input.stamp_s, f.camera_truth});
   return t;
 }
 
@@ -29,7 +30,8 @@ double maxError(const Trajectory& est, const Trajectory& truth) {
   double worst = 0.0;
   std::size_t j = 0;
   for (const auto& e : est) {
-    while (j < truth.size() && truth[j].stamp_s < e.stamp_s - 1e-9) ++j;
+    while (j < truth.size() && truth[j].stamp_s < e.stamp_s - 1e-9)
+      ++j;
     if (j == truth.size()) break;
     worst = std::max(worst, (e.pose.position - truth[j].pose.position).norm());
   }
@@ -38,7 +40,7 @@ double maxError(const Trajectory& est, const Trajectory& truth) {
 
 // Straight drive then a turn on the spot, from the scenario's start.
 core::Pose3 driveAndTurn(double t) {
-  const double v = 0.3, t_drive = 8.0, w = 0.4;
+  const double v = 0.3, t_drive = 6.0, w = 0.4;  // stops 1 m short of the crate
   const double yaw0 = 0.785;
   const double d = v * std::min(t, t_drive);
   const double yaw = yaw0 + (t > t_drive ? w * (t - t_drive) : 0.0);
@@ -53,7 +55,8 @@ TEST(SlamSystem, TracksADriveWithCentimetreAccuracy) {
   SlamSystem slam(testing::cameraModelFor(params), {}, path(0.0));
   std::size_t k = 0;
   for (const auto& f : seq) {
-    while (k < imu.size() && imu[k].stamp_s <= f.input.stamp_s) slam.addImu(imu[k++]);
+    while (k < imu.size() && imu[k].stamp_s <= f.input.stamp_s)
+      slam.addImu(imu[k++]);
     const auto r = slam.track(f.input);
     ASSERT_TRUE(r.tracked()) << "lost at t = " << f.input.stamp_s << " features " << r.features;
     EXPECT_GT(r.inliers, 50);
@@ -73,7 +76,8 @@ TEST(SlamSystem, BlankViewIsLostAtOnceAndRelocalizesAfterwards) {
   };
   auto seq = testing::renderSequence(castArena(), params, path, 8.0, 15.0);
   const std::size_t blank0 = 45, blank1 = 60;
-  for (std::size_t i = blank0; i < blank1; ++i) seq[i].input.gray.setTo(128);
+  for (std::size_t i = blank0; i < blank1; ++i)
+    seq[i].input.gray.setTo(128);
   SlamSystem slam(testing::cameraModelFor(params), {}, path(0.0));
   int first_lost = -1, first_back = -1;
   for (std::size_t i = 0; i < seq.size(); ++i) {
@@ -98,13 +102,13 @@ TEST(SlamSystem, BlankViewIsLostAtOnceAndRelocalizesAfterwards) {
 
 TEST(SlamSystem, RevisitIsALoopClosureThatLowersTheError) {
   const auto params = testing::testCameraParams(320, 240);
-  // A circle of radius 1.3 m around the crate side of the arena, looking outwards-forward.
-  const double r = 1.3, v = 0.3, w = v / r;
-  const core::Vec2 c(-2.6, 0.6);
+  // A circle of radius 1 m in the open north-west part of the arena, looking outwards at the
+  // arena walls, the pillar and the enclosure.
+  const double r = 1.0, v = 0.25, w = v / r;
+  const core::Vec2 c(-2.5, 1.2);
   const BodyPath path = [=](double t) {
-    const double a = -M_PI / 2 + w * t;
-    return core::Pose3::fromXyzYaw(c.x() + r * std::cos(a), c.y() + r * std::sin(a), 0.0,
-                                   a + M_PI / 2 - 0.5);
+    const double a = M_PI + w * t;
+    return core::Pose3::fromXyzYaw(c.x() + r * std::cos(a), c.y() + r * std::sin(a), 0.0, a);
   };
   const double duration = 2 * M_PI / w + 5.0;  // one lap and a bit
   const auto seq = testing::renderSequence(castArena(), params, path, duration, 15.0);
@@ -119,7 +123,8 @@ TEST(SlamSystem, RevisitIsALoopClosureThatLowersTheError) {
   });
   std::size_t k = 0;
   for (const auto& f : seq) {
-    while (k < imu.size() && imu[k].stamp_s <= f.input.stamp_s) slam.addImu(imu[k++]);
+    while (k < imu.size() && imu[k].stamp_s <= f.input.stamp_s)
+      slam.addImu(imu[k++]);
     ASSERT_TRUE(slam.track(f.input).tracked()) << f.input.stamp_s;
   }
   ASSERT_GE(slam.stats().loop_closures, 1);
@@ -127,6 +132,8 @@ TEST(SlamSystem, RevisitIsALoopClosureThatLowersTheError) {
   const auto truth = truthOf(seq);
   const double online = computeAte(slam.onlineTrajectory(), truth).error_m.rmse;
   const double final_ate = computeAte(slam.trajectory(), truth).error_m.rmse;
+  std::cerr << "loop closures " << slam.stats().loop_closures << ", ATE online " << online
+            << " m, after the pose graph " << final_ate << " m\n";
   EXPECT_LT(final_ate, online);
   EXPECT_LT(final_ate, 0.02);
   // Keyframe clouds are in the map frame: their points lie on the world's surfaces.
@@ -149,12 +156,3 @@ TEST(SlamSystem, RejectsImagesOfTheWrongSizeAndLosesFramesWithoutDepth) {
 
 }  // namespace
 }  // namespace morphnav::slam
-#include <opencv2/imgcodecs.hpp>
-TEST(SlamDebug, Dump) {
-  const auto params = morphnav::slam::testing::testCameraParams(320, 240);
-  auto seq = morphnav::slam::testing::renderSequence(morphnav::world::loadBuiltinScenario("cast_arena").world, params, [](double){return morphnav::core::Pose3::fromXyzYaw(-3.5,-3.5,0,0.785);}, 0.1, 15.0);
-  cv::imwrite("/tmp/dbg/f0.png", seq[0].input.gray);
-  cv::Mat d; seq[0].input.depth.convertTo(d, CV_8U, 40); cv::imwrite("/tmp/dbg/d0.png", d);
-  morphnav::slam::FeatureExtractor ex; auto f = ex.extract(seq[0].input, morphnav::slam::testing::cameraModelFor(params));
-  std::cout << "features " << f.size() << " depth " << f.withDepth() << "\n";
-}

@@ -14,7 +14,9 @@
 namespace morphnav::slam {
 namespace {
 
-PinholeIntrinsics vga() { return intrinsicsFromFov(640, 480, 1.5184, 1.0123); }
+PinholeIntrinsics vga() {
+  return intrinsicsFromFov(640, 480, 1.5184, 1.0123);
+}
 
 // Landmarks in front of a camera at `pose`, observed exactly.
 std::vector<Correspondence> observe(const core::Pose3& pose, int n, std::uint32_t seed,
@@ -84,20 +86,23 @@ TEST(PoseRefiner, FailsWithoutEnoughCorrespondences) {
 TEST(ImuBuffer, IntegratesAConstantRateExactly) {
   ImuBuffer imu;
   const core::Vec3 w(0.1, -0.2, 0.5);
-  for (int i = 0; i <= 400; ++i) imu.add({i * 0.005, core::Vec3(0, 0, 9.81), w});
+  for (int i = 0; i <= 400; ++i)
+    imu.add({i * 0.005, core::Vec3(0, 0, 9.81), w});
   const auto q = imu.rotationBetween(0.3, 1.1);
   ASSERT_TRUE(q);
   const core::Quat expected(Eigen::AngleAxisd(w.norm() * 0.8, w.normalized()));
   EXPECT_LT(q->angularDistance(expected), 1e-9);
-  EXPECT_FALSE(imu.rotationBetween(1.9, 2.5));  // beyond the samples
+  EXPECT_FALSE(imu.rotationBetween(1.9, 2.5));                           // beyond the samples
   EXPECT_FALSE(imu.add({0.5, core::Vec3::Zero(), core::Vec3::Zero()}));  // out of order
 }
 
 TEST(ImuBuffer, UpDirectionOnlyWhenUnaccelerated) {
   ImuBuffer imu;
   const core::Vec3 up = core::Vec3(0.1, 0.0, 1.0).normalized();
-  for (int i = 0; i < 100; ++i) imu.add({i * 0.005, up * 9.80665, core::Vec3::Zero()});
-  for (int i = 100; i < 200; ++i) imu.add({i * 0.005, up * 9.80665 * 1.3, core::Vec3::Zero()});
+  for (int i = 0; i < 100; ++i)
+    imu.add({i * 0.005, up * 9.80665, core::Vec3::Zero()});
+  for (int i = 100; i < 200; ++i)
+    imu.add({i * 0.005, up * 9.80665 * 1.3, core::Vec3::Zero()});
   const auto still = imu.upDirection(0.2, 0.1);
   ASSERT_TRUE(still);
   EXPECT_LT((*still - up).norm(), 1e-12);
@@ -138,8 +143,10 @@ TEST(FeatureExtractor, SpreadsCornersAndBackProjectsDepth) {
   }
   // Every quarter of the image has corners (the grid).
   int quarters[4] = {0, 0, 0, 0};
-  for (const auto& kp : feats.keypoints) ++quarters[(kp.pt.x > 320) + 2 * (kp.pt.y > 240)];
-  for (int q : quarters) EXPECT_GT(q, 40);
+  for (const auto& kp : feats.keypoints)
+    ++quarters[(kp.pt.x > 320) + 2 * (kp.pt.y > 240)];
+  for (int q : quarters)
+    EXPECT_GT(q, 40);
   // A uniform image has none; a silhouette (depth step) has no depth.
   f.gray.setTo(100);
   EXPECT_EQ(ex.extract(f, cam).size(), 0u);
