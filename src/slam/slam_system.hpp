@@ -40,8 +40,10 @@ struct SlamParams {
   /// Lucas-Kanade flow from their predicted pixels (sub-pixel, and robust to the perspective
   /// change that alters descriptors of the floor seen at a grazing angle).
   bool optical_flow = true;
-  /// Window and pyramid levels above the image (the prediction leaves a few pixels of flow):
-  /// 15 px and 1 level cost ~2 ms at 640x480; OpenCV's default 21 px and 3 levels ~7 ms.
+  /// Window and pyramid levels above the image (the prediction leaves a few pixels of flow).
+  /// The flow dominated the front end: 21 px / 3 levels / 20 iterations, every inlier
+  /// followed gave 19 ms per 640x480 frame on cast_arena; 15 px / 1 / 10 gave 11-12 ms, and one
+  /// track per 4x4 px cell 6.7-6.9 ms (ATE 9.8, 11.3, 8.0 mm).
   int flow_window_px = 15;
   int flow_levels = 1;
   int flow_iterations = 10;
