@@ -21,12 +21,19 @@ include(cmake/Dependencies.cmake)
 
 # Folders follow the data flow: sense -> map -> plan -> execute -> act.
 # Each folder is one library target morphnav::<folder>; a folder that does not exist yet is skipped.
-set(MORPHNAV_FOLDERS core robot world mapping planning control slam drivers sim mission bridge)
+set(MORPHNAV_FOLDERS core robot world mapping planning control slam drivers sim mission stack bridge)
 foreach(folder IN LISTS MORPHNAV_FOLDERS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${folder}/CMakeLists.txt)
     add_subdirectory(src/${folder})
   endif()
 endforeach()
+
+# Layering checks (DESIGN.md): the executive sees the robot only through interfaces, and the SLAM
+# knows nothing of the simulator or the executive.
+morphnav_forbid_links(morphnav_mission FORBIDDEN morphnav_sim morphnav_sim_fc morphnav_sim_mcu
+                      morphnav_mavlink morphnav_mcu morphnav_transport morphnav_stack)
+morphnav_forbid_links(morphnav_slam FORBIDDEN morphnav_sim morphnav_mission morphnav_robot
+                      morphnav_world)
 
 add_subdirectory(apps)
 

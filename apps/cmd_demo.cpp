@@ -6,13 +6,13 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "core/clock.hpp"
-#include "mission/run_summary.hpp"
-#include "mission/sim_runner.hpp"
+#include "stack/run_summary.hpp"
+#include "stack/sim_runner.hpp"
 
 namespace morphnav::cli {
 
 int missionExitCode(const std::string& outcome);
-void printRunTable(const mission::RunResult& r, std::ostream& os);
+void printRunTable(const stack::RunResult& r, std::ostream& os);
 
 void registerDemoCommand(CLI::App& app, int& exit_code) {
   auto out = std::make_shared<std::string>();
@@ -23,14 +23,14 @@ void registerDemoCommand(CLI::App& app, int& exit_code) {
   cmd->callback([out, json, &exit_code] {
     exit_code = runGuarded([&] {
       core::RealClock wall;
-      mission::MissionWorld world(world::loadBuiltinScenario("cast_arena"));
-      std::vector<mission::RunResult> runs;
+      stack::MissionWorld world(world::loadBuiltinScenario("cast_arena"));
+      std::vector<stack::RunResult> runs;
       for (auto p : {mission::Policy::kGroundFirst, mission::Policy::kEnergyOptimal}) {
-        mission::RunOptions opt;
+        stack::RunOptions opt;
         opt.policy = p;
-        runs.push_back(mission::runSimMission(world, opt));
+        runs.push_back(stack::runSimMission(world, opt));
         if (!out->empty())
-          mission::writeRunDirectory(runs.back(), std::string(*out) + "/" + runs.back().policy);
+          stack::writeRunDirectory(runs.back(), std::string(*out) + "/" + runs.back().policy);
       }
       const double total_wall = wall.now();
       int code = kExitOk;
@@ -39,7 +39,7 @@ void registerDemoCommand(CLI::App& app, int& exit_code) {
       if (*json) {
         nlohmann::json doc = {{"runs", nlohmann::json::array()}, {"wall_time_s", total_wall}};
         for (const auto& r : runs)
-          doc["runs"].push_back(mission::summaryJson(r));
+          doc["runs"].push_back(stack::summaryJson(r));
         printJson(doc);
         return code;
       }

@@ -1,12 +1,13 @@
-// `morphnav sim SCENARIO [--policy ground-first|energy-optimal] [--seed N] [--out DIR] [--json]
+// `morphnav sim SCENARIO [--policy ground-first|energy-optimal] [--perception truth|slam] [--seed
+// N] [--out DIR] [--json]
 // [--faults SPEC]`: one simulated mission through the real MAVLink and MCU drivers.
 
 #include <iostream>
 
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "mission/run_summary.hpp"
-#include "mission/sim_runner.hpp"
+#include "stack/run_summary.hpp"
+#include "stack/sim_runner.hpp"
 
 namespace morphnav::cli {
 namespace {
@@ -17,6 +18,8 @@ struct SimArgs {
   std::uint64_t seed = 1;
   std::string out;
   std::string faults;
+  std::string perception = "truth";
+  int camera_width = 0, camera_height = 0;
   bool json = false;
 };
 
@@ -28,7 +31,7 @@ int missionExitCode(const std::string& outcome) {
   return kExitRuntimeFault;  // aborted by a failsafe: link lost, battery, morph, localization
 }
 
-void printRunTable(const mission::RunResult& r, std::ostream& os) {
+void printRunTable(const stack::RunResult& r, std::ostream& os) {
   os << "mission '" << r.scenario << "', policy " << r.policy << ": " << r.outcome << "\n";
   Table t({"#", "goal", "reached", "modes", "ground m", "air m", "measured J", "predicted J"});
   int i = 0;
@@ -48,6 +51,13 @@ void printRunTable(const mission::RunResult& r, std::ostream& os) {
      << ", transition " << fmt(r.predicted_transition_j, 0) << ")\n";
   os << "collisions " << r.collisions << ", morphs " << r.morphs << ", sim " << fmt(r.sim_time_s, 1)
      << " s, wall " << fmt(r.wall_time_s, 2) << " s\n";
+  if (r.slam) {
+    os << "slam: " << r.slam_stats.tracked_frames << "/" << r.slam_stats.frames
+       << " frames tracked, " << r.slam_stats.tracking_losses << " losses, "
+       << r.slam_stats.loop_closures << " loop closures; error vs truth rmse "
+       << fmt(r.slam->rmse_m, 3) << " m, max " << fmt(r.slam->max_m, 3) << " m; "
+       << fmt(r.slam->mean_ms, 1) << " ms/frame\n";
+  }
 }
 
 void registerSimCommand(CLI::App& app, int& exit_code) {
@@ -59,24 +69,36 @@ void registerSimCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--out", args->out, "run directory (summary.json, trajectory.csv)");
   cmd->add_option("--faults", args->faults,
                   "e.g. fc_mute@air+5,mcu_cut@20,loc_drop@10,battery=0.19,jam_joint=0");
+  cmd->add_option("--perception", args->perception,
+                  "truth (ground-truth pose) | slam (SLAM on the simulated camera + IMU)")
+      ->capture_default_str();
+  cmd->add_option("--camera-width", args->camera_width, "with slam: image width (profile's)");
+  cmd->add_option("--camera-height", args->camera_height, "with slam: image height (profile's)");
   cmd->add_flag("--json", args->json, "print summary.json on stdout");
   cmd->callback([args, &exit_code] {
     exit_code = runGuarded([&] {
       const auto policy = mission::parsePolicy(args->policy);
       if (!policy) throw InputError("--policy: expected ground-first or energy-optimal");
-      mission::RunOptions opt;
+      stack::RunOptions opt;
       opt.policy = *policy;
       opt.seed = args->seed;
+      if (args->perception == "slam") {
+        opt.perception = stack::Perception::kSlam;
+      } else if (args->perception != "truth") {
+        throw InputError("--perception: expected truth or slam, got '" + args->perception + "'");
+      }
+      opt.camera_width = args->camera_width;
+      opt.camera_height = args->camera_height;
       try {
-        opt.faults = mission::parseFaultSpec(args->faults);
+        opt.faults = stack::parseFaultSpec(args->faults);
       } catch (const std::invalid_argument& e) {
         throw InputError(std::string("--faults: ") + e.what());
       }
-      mission::MissionWorld world(loadScenarioArg(args->scenario));
-      const mission::RunResult r = mission::runSimMission(world, opt);
-      if (!args->out.empty()) mission::writeRunDirectory(r, args->out);
+      stack::MissionWorld world(loadScenarioArg(args->scenario));
+      const stack::RunResult r = stack::runSimMission(world, opt);
+      if (!args->out.empty()) stack::writeRunDirectory(r, args->out);
       if (args->json) {
-        printJson(mission::summaryJson(r));
+        printJson(stack::summaryJson(r));
       } else {
         printRunTable(r, std::cout);
       }

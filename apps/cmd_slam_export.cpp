@@ -15,8 +15,8 @@
 #include "sim/scripted_mission.hpp"
 #include "sim/simulation.hpp"
 #include "slam/tum_dataset.hpp"
-#include "slam_camera.hpp"
 #include "slam_export.hpp"
+#include "stack/slam_camera.hpp"
 
 namespace morphnav::cli {
 
@@ -123,7 +123,7 @@ int runSlamExport(const SlamExportOptions& opt) {
   sp.seed = opt.seed;
   sp.camera.enabled = true;
   sim::Simulation sim = sim::Simulation::fromScenario(sc, sp);
-  slam::TumWriter writer(opt.out, tumCameraInfo(cam));
+  slam::TumWriter writer(opt.out, stack::tumCameraInfo(cam));
 
   std::vector<S> route = sc.name == "cast_arena"  ? castArenaRoute()
                          : sc.name == "warehouse" ? warehouseRoute()

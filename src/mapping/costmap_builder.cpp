@@ -46,6 +46,13 @@ CostmapBuilder::CostmapBuilder(const core::Aabb& area, double ground_height,
     : params_(params), ground_height_(ground_height) {
   const double res = params.resolution;
   if (!(res > 0.0)) throw std::invalid_argument("CostmapBuilder: resolution must be > 0");
+  if (!(params.distance_max > 0.0)) {
+    throw std::invalid_argument("CostmapBuilder: distance_max must be > 0 (m)");
+  }
+  if (params.unknown_cost == kInscribedInflatedObstacle || params.unknown_cost == kLethalObstacle) {
+    throw std::invalid_argument(
+        "CostmapBuilder: unknown_cost must be 0..252 (drivable at that cost) or 255 (unknown)");
+  }
   // Cells coincide with voxel columns: the origin is a multiple of the resolution.
   const core::Vec2 origin(std::floor(area.min.x() / res) * res,
                           std::floor(area.min.y() / res) * res);
@@ -121,7 +128,8 @@ void CostmapBuilder::project(const OccupancyMap& map, const Window& w) {
       Span* e = sorted.data() + start[local + 1];
       if (b == e) {
         raw_[idx] = map.unknownIsFree() ? kRawFree : kRawUnknown;
-        costmap_.setElevation(i, j, map.unknownIsFree() ? float(ground_height_) : kNaN);
+        const bool ground = map.unknownIsFree() || unknownDrivable();
+        costmap_.setElevation(i, j, ground ? float(ground_height_) : kNaN);
         continue;
       }
       std::sort(b, e, [](const Span& a, const Span& c) { return a.z0 < c.z0; });
@@ -148,17 +156,22 @@ void CostmapBuilder::project(const OccupancyMap& map, const Window& w) {
 
 void CostmapBuilder::applySteps(const Window& w) {
   const float max_step = float(params_.max_step);
+  // Drivable unknown cells are assumed ground: a known platform edge next to them is a drop-off.
+  const bool unknown_floor = unknownDrivable();
+  const auto floor = [&](std::size_t k) {
+    return raw_[k] == kRawFree || (unknown_floor && raw_[k] == kRawUnknown);
+  };
   for (int j = w.y0; j <= w.y1; ++j) {
     for (int i = w.x0; i <= w.x1; ++i) {
       const std::size_t idx = costmap_.index(i, j);
       bool lethal = raw_[idx] == kRawLethal;
-      if (!lethal && raw_[idx] == kRawFree) {
+      if (!lethal && floor(idx)) {
         const float z = costmap_.elevation(i, j);
         const int nb[4][2] = {{i - 1, j}, {i + 1, j}, {i, j - 1}, {i, j + 1}};
         for (const auto& n : nb) {
           if (!costmap_.inBounds(n[0], n[1])) continue;
           const std::size_t k = costmap_.index(n[0], n[1]);
-          if (raw_[k] != kRawFree) continue;
+          if (!floor(k)) continue;
           if (std::abs(costmap_.elevation(n[0], n[1]) - z) > max_step) lethal = true;
         }
       }
@@ -167,10 +180,17 @@ void CostmapBuilder::applySteps(const Window& w) {
   }
 }
 
+int CostmapBuilder::padCells() const {
+  const double reach = std::isfinite(params_.distance_max)
+                           ? std::max(params_.inflation_radius, params_.distance_max)
+                           : params_.inflation_radius;
+  return static_cast<int>(std::ceil(reach / costmap_.resolution())) + 1;
+}
+
 void CostmapBuilder::inflate(const Window& write) {
   if (write.x0 > write.x1 || write.y0 > write.y1) return;
   const double res = costmap_.resolution();
-  const int pad = static_cast<int>(std::ceil(params_.inflation_radius / res)) + 1;
+  const int pad = padCells();
   const Window src = clampWindow(write.x0 - pad, write.y0 - pad, write.x1 + pad, write.y1 + pad);
   const int wx = src.x1 - src.x0 + 1, wy = src.y1 - src.y0 + 1;
   std::vector<float> d2(static_cast<std::size_t>(wx) * wy);
@@ -190,8 +210,11 @@ void CostmapBuilder::inflate(const Window& write) {
       const float v = d2[std::size_t(j - src.y0) * wx + (i - src.x0)];
       const double d = v == edt::kInf ? edt::kInf : std::sqrt(double(v)) * res;
       const std::size_t idx = costmap_.index(i, j);
-      distance_[idx] = float(d);
-      costmap_.data()[idx] = raw_[idx] == kRawUnknown ? kNoInformation : inflationCost(d, params_);
+      distance_[idx] = float(std::min(d, params_.distance_max));
+      std::uint8_t c = inflationCost(d, params_);
+      if (raw_[idx] == kRawUnknown)
+        c = unknownDrivable() ? std::max(c, params_.unknown_cost) : kNoInformation;
+      costmap_.data()[idx] = c;
     }
   }
 }
@@ -210,7 +233,7 @@ void CostmapBuilder::update(const OccupancyMap& map, const core::Aabb& touched) 
   project(map, p);
   const Window s = clampWindow(p.x0 - 1, p.y0 - 1, p.x1 + 1, p.y1 + 1);
   applySteps(s);
-  const int pad = static_cast<int>(std::ceil(params_.inflation_radius / res)) + 1;
+  const int pad = padCells();
   inflate(clampWindow(s.x0 - pad, s.y0 - pad, s.x1 + pad, s.y1 + pad));
 }
 

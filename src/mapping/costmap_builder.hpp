@@ -12,6 +12,7 @@
 // (255), or free at the world ground height when the map says unknown space is free.
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "core/geometry.hpp"
@@ -31,6 +32,16 @@ struct CostmapParams {
   double inscribed_radius = 0.175;
   double inflation_radius = 0.55;
   double cost_scaling = 3.0;  ///< k in 252 exp(-k (d - inscribed_radius))
+  /// Cost of a cell without any occupied run when the map does not say unknown is free
+  /// (Nav2's track_unknown_space). 255: stays unknown, elevation NaN (a planner's
+  /// allow_unknown decides). 0..252: drivable at this cost, assumed at the ground height (its
+  /// elevation, so the step rule and the drivable surfaces apply to it; inflation may raise it).
+  /// 253 and 254 are rejected.
+  std::uint8_t unknown_cost = kNoInformation;
+  /// obstacleDistance() saturates here, m. Infinite: exact everywhere after build(), while
+  /// update() keeps it exact only within the inflation radius of the change; finite: update()
+  /// re-inflates far enough that it equals build() everywhere (the live map's setting).
+  double distance_max = std::numeric_limits<double>::infinity();
 
   /// UGV footprint of the profile and the scenario's mapping block.
   static CostmapParams fromProfile(const robot::RobotProfile& profile,
@@ -59,6 +70,8 @@ class CostmapBuilder {
   /// Distance (m) from each cell centre to the nearest lethal cell centre (inf: none known).
   const std::vector<float>& obstacleDistance() const { return distance_; }
   std::size_t lethalCells() const;
+  /// False where the cell has no occupied run (unknown), whatever cost the policy gives it.
+  bool cellKnown(int mx, int my) const { return raw_[costmap_.index(mx, my)] != 2; }
 
  private:
   struct Window {
@@ -69,6 +82,8 @@ class CostmapBuilder {
   void project(const OccupancyMap& map, const Window& w);
   void applySteps(const Window& w);
   void inflate(const Window& write);
+  int padCells() const;  // cells the inflation (and the distance cap) reach
+  bool unknownDrivable() const { return params_.unknown_cost < kInscribedInflatedObstacle; }
 
   CostmapParams params_;
   double ground_height_;

@@ -12,10 +12,14 @@
 namespace morphnav::mapping {
 
 DistanceField DistanceField::fromMap(const OccupancyMap& map, const core::Aabb& bounds,
-                                     bool unknown_is_occupied, double resolution) {
+                                     bool unknown_is_occupied, double resolution,
+                                     double max_distance) {
+  if (!(max_distance > 0.0)) throw std::invalid_argument("DistanceField: max_distance must be > 0");
   DistanceField f;
   const double res = resolution > 0.0 ? resolution : map.resolution();
   f.resolution_ = res;
+  f.max_distance_ = max_distance;
+  f.unknown_is_occupied_ = unknown_is_occupied;
   f.bounds_ = bounds;
   // One voxel of padding so that layers just outside the bounds (the ground layer below z_min)
   // are sources.
@@ -27,65 +31,136 @@ DistanceField DistanceField::fromMap(const OccupancyMap& map, const core::Aabb& 
   f.nz_ = std::max(1, int(n.z()));
   const std::size_t total = std::size_t(f.nx_) * f.ny_ * f.nz_;
   if (total > 400'000'000u) throw std::invalid_argument("DistanceField: grid too large");
-  const bool unknown_blocks = unknown_is_occupied && !map.unknownIsFree();
-  f.dist_.assign(total, unknown_blocks ? 0.0f : edt::kInf);
+  f.dist_.assign(total, 0.0f);
+  f.bx_ = (f.nx_ + kBlock - 1) / kBlock;
+  f.by_ = (f.ny_ + kBlock - 1) / kBlock;
+  f.bz_ = (f.nz_ + kBlock - 1) / kBlock;
+  f.block_min_.assign(std::size_t(f.bx_) * f.by_ * f.bz_, edt::kInf);
+  const int lo[3] = {0, 0, 0}, hi[3] = {f.nx_ - 1, f.ny_ - 1, f.nz_ - 1};
+  f.computeWindow(map, lo, hi, lo, hi);
+  f.updateBlocks(lo, hi);
+  return f;
+}
+
+void DistanceField::computeWindow(const OccupancyMap& map, const int lo[3], const int hi[3],
+                                  const int slo[3], const int shi[3]) {
+  const double res = resolution_;
+  const int sx = shi[0] - slo[0] + 1, sy = shi[1] - slo[1] + 1, sz = shi[2] - slo[2] + 1;
+  const std::size_t count = std::size_t(sx) * sy * sz;
+  const bool full = count == dist_.size();
+  const bool unknown_blocks = unknown_is_occupied_ && !map.unknownIsFree();
+  const float init = unknown_blocks ? 0.0f : edt::kInf;
+  // The whole grid is transformed in place; a window in a scratch grid of the source box.
+  std::vector<float> scratch;
+  float* g = dist_.data();
+  if (full) {
+    std::fill(dist_.begin(), dist_.end(), init);
+  } else {
+    scratch.assign(count, init);
+    g = scratch.data();
+  }
+  const auto at = [&](int i, int j, int k) { return (std::size_t(k) * sy + j) * sx + i; };
   const auto& tree = map.tree();
-  const octomap::point3d lo(float(f.origin_.x() + 1e-4), float(f.origin_.y() + 1e-4),
-                            float(f.origin_.z() + 1e-4));
-  const octomap::point3d hi(float(f.origin_.x() + f.nx_ * res - 1e-4),
-                            float(f.origin_.y() + f.ny_ * res - 1e-4),
-                            float(f.origin_.z() + f.nz_ * res - 1e-4));
-  for (auto it = tree.begin_leafs_bbx(lo, hi), end = tree.end_leafs_bbx(); it != end; ++it) {
+  const octomap::point3d blo(float(origin_.x() + slo[0] * res + 1e-4),
+                             float(origin_.y() + slo[1] * res + 1e-4),
+                             float(origin_.z() + slo[2] * res + 1e-4));
+  const octomap::point3d bhi(float(origin_.x() + (shi[0] + 1) * res - 1e-4),
+                             float(origin_.y() + (shi[1] + 1) * res - 1e-4),
+                             float(origin_.z() + (shi[2] + 1) * res - 1e-4));
+  for (auto it = tree.begin_leafs_bbx(blo, bhi), end = tree.end_leafs_bbx(); it != end; ++it) {
     const bool occ = tree.isNodeOccupied(*it);
     if (!occ && !unknown_blocks) continue;
     const double h = 0.5 * it.getSize();
     const core::Vec3 c(it.getX(), it.getY(), it.getZ());
     int r0[3], r1[3];
-    const int dims[3] = {f.nx_, f.ny_, f.nz_};
     for (int a = 0; a < 3; ++a) {
-      r0[a] = std::max(0, int(std::ceil((c[a] - h - f.origin_[a]) / res - 0.5 - 1e-6)));
-      r1[a] =
-          std::min(dims[a] - 1, int(std::ceil((c[a] + h - f.origin_[a]) / res - 0.5 - 1e-6)) - 1);
+      r0[a] = std::max(slo[a], int(std::ceil((c[a] - h - origin_[a]) / res - 0.5 - 1e-6)));
+      r1[a] = std::min(shi[a], int(std::ceil((c[a] + h - origin_[a]) / res - 0.5 - 1e-6)) - 1);
     }
     const float v = occ ? 0.0f : edt::kInf;
     for (int k = r0[2]; k <= r1[2]; ++k) {
       for (int j = r0[1]; j <= r1[1]; ++j) {
         for (int i = r0[0]; i <= r1[0]; ++i)
-          f.dist_[f.index(i, j, k)] = v;
+          g[at(i - slo[0], j - slo[1], k - slo[2])] = v;
       }
     }
   }
-  edt::Scratch s(std::size_t(std::max({f.nx_, f.ny_, f.nz_})));
-  const std::ptrdiff_t sx = 1, sy = f.nx_, sz = std::ptrdiff_t(f.nx_) * f.ny_;
-  for (int k = 0; k < f.nz_; ++k) {
-    for (int j = 0; j < f.ny_; ++j)
-      edt::pass1d(&f.dist_[f.index(0, j, k)], f.nx_, sx, s);
+  // Separable passes; later passes only run on the lines the output window reads.
+  const int wx0 = lo[0] - slo[0], wx1 = hi[0] - slo[0];
+  const int wy0 = lo[1] - slo[1], wy1 = hi[1] - slo[1];
+  edt::Scratch s(std::size_t(std::max({sx, sy, sz})));
+  for (int k = 0; k < sz; ++k) {
+    for (int j = 0; j < sy; ++j)
+      edt::pass1d(g + at(0, j, k), sx, 1, s);
   }
-  for (int k = 0; k < f.nz_; ++k) {
-    for (int i = 0; i < f.nx_; ++i)
-      edt::pass1d(&f.dist_[f.index(i, 0, k)], f.ny_, sy, s);
+  for (int k = 0; k < sz; ++k) {
+    for (int i = wx0; i <= wx1; ++i)
+      edt::pass1d(g + at(i, 0, k), sy, sx, s);
   }
-  for (int j = 0; j < f.ny_; ++j) {
-    for (int i = 0; i < f.nx_; ++i)
-      edt::pass1d(&f.dist_[f.index(i, j, 0)], f.nz_, sz, s);
+  const std::ptrdiff_t zstride = std::ptrdiff_t(sx) * sy;
+  for (int j = wy0; j <= wy1; ++j) {
+    for (int i = wx0; i <= wx1; ++i)
+      edt::pass1d(g + at(i, j, 0), sz, zstride, s);
   }
-  const float resf = float(res);
-  for (float& d : f.dist_) {
-    if (d != edt::kInf) d = std::sqrt(d) * resf;
-  }
-  f.bx_ = (f.nx_ + kBlock - 1) / kBlock;
-  f.by_ = (f.ny_ + kBlock - 1) / kBlock;
-  f.bz_ = (f.nz_ + kBlock - 1) / kBlock;
-  f.block_min_.assign(std::size_t(f.bx_) * f.by_ * f.bz_, edt::kInf);
-  for (int k = 0; k < f.nz_; ++k) {
-    for (int j = 0; j < f.ny_; ++j) {
-      float* row = &f.block_min_[(std::size_t(k / kBlock) * f.by_ + j / kBlock) * f.bx_];
-      const float* d = &f.dist_[f.index(0, j, k)];
-      for (int i = 0; i < f.nx_; ++i)
-        row[i / kBlock] = std::min(row[i / kBlock], d[i]);
+  const float resf = float(res), maxd = float(max_distance_);
+  for (int k = lo[2]; k <= hi[2]; ++k) {
+    for (int j = lo[1]; j <= hi[1]; ++j) {
+      for (int i = lo[0]; i <= hi[0]; ++i) {
+        float d = g[at(i - slo[0], j - slo[1], k - slo[2])];
+        if (d != edt::kInf) d = std::sqrt(d) * resf;
+        dist_[index(i, j, k)] = std::min(d, maxd);
+      }
     }
   }
-  return f;
+}
+
+void DistanceField::updateBlocks(const int lo[3], const int hi[3]) {
+  for (int bk = lo[2] / kBlock; bk <= hi[2] / kBlock; ++bk) {
+    for (int bj = lo[1] / kBlock; bj <= hi[1] / kBlock; ++bj) {
+      for (int bi = lo[0] / kBlock; bi <= hi[0] / kBlock; ++bi) {
+        float m = edt::kInf;
+        for (int k = bk * kBlock; k < std::min(nz_, (bk + 1) * kBlock); ++k) {
+          for (int j = bj * kBlock; j < std::min(ny_, (bj + 1) * kBlock); ++j) {
+            const float* d = &dist_[index(0, j, k)];
+            for (int i = bi * kBlock; i < std::min(nx_, (bi + 1) * kBlock); ++i)
+              m = std::min(m, d[i]);
+          }
+        }
+        block_min_[(std::size_t(bk) * by_ + bj) * bx_ + bi] = m;
+      }
+    }
+  }
+}
+
+void DistanceField::update(const OccupancyMap& map, const core::Aabb& changed) {
+  if (!std::isfinite(max_distance_)) {
+    throw std::logic_error("DistanceField::update: built without a finite max_distance");
+  }
+  if (dist_.empty()) return;
+  const double res = resolution_;
+  const int pad = int(std::ceil(max_distance_ / res)) + 1;
+  const int dims[3] = {nx_, ny_, nz_};
+  int lo[3], hi[3], slo[3], shi[3];
+  std::size_t src = 1;
+  for (int a = 0; a < 3; ++a) {
+    const double a0 = (changed.min[a] - origin_[a]) / res, a1 = (changed.max[a] - origin_[a]) / res;
+    if (!(a0 <= a1)) return;  // empty or NaN box: nothing changed
+    const double l = std::floor(a0) - pad, h = std::floor(a1) + pad;
+    if (l > dims[a] - 1 || h < 0) return;  // too far from the grid to affect it
+    lo[a] = int(std::max(0.0, l));
+    hi[a] = int(std::min(double(dims[a] - 1), h));
+    slo[a] = std::max(0, lo[a] - pad);
+    shi[a] = std::min(dims[a] - 1, hi[a] + pad);
+    src *= std::size_t(shi[a] - slo[a] + 1);
+  }
+  if (src >= dist_.size()) {  // the window is the grid: one in-place build
+    const int zero[3] = {0, 0, 0}, all[3] = {nx_ - 1, ny_ - 1, nz_ - 1};
+    computeWindow(map, zero, all, zero, all);
+    updateBlocks(zero, all);
+    return;
+  }
+  computeWindow(map, lo, hi, slo, shi);
+  updateBlocks(lo, hi);
 }
 
 bool DistanceField::cellOf(const core::Vec3& p, int& i, int& j, int& k) const {

@@ -10,6 +10,7 @@
 // incremental updates, matters less while a full rebuild costs tens of milliseconds.
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "core/geometry.hpp"
@@ -28,8 +29,19 @@ class DistanceField {
   /// `unknown_is_occupied` (safe flight through unexplored space is not assumed).
   /// `resolution` > 0 selects a coarser grid (a voxel is occupied when any occupied leaf
   /// overlaps it, so clearance stays conservative); 0 = the map's resolution.
+  /// `max_distance` (m, > 0) truncates the stored distances at that value (still lower
+  /// bounds); a finite one makes update() possible, since a voxel's value then depends only on
+  /// the sources within max_distance of it.
   static DistanceField fromMap(const OccupancyMap& map, const core::Aabb& bounds,
-                               bool unknown_is_occupied = false, double resolution = 0.0);
+                               bool unknown_is_occupied = false, double resolution = 0.0,
+                               double max_distance = std::numeric_limits<double>::infinity());
+  /// Recomputes what a change of `map` inside `changed` can affect: the voxels within
+  /// max_distance of it, from the sources within 2 max_distance (exact: equals fromMap() on the
+  /// same map with the same arguments, voxel for voxel). Falls back to a full rebuild when the
+  /// window would be larger. Throws std::logic_error without a finite max_distance.
+  void update(const OccupancyMap& map, const core::Aabb& changed);
+  double maxDistance() const { return max_distance_; }
+  bool unknownIsOccupied() const { return unknown_is_occupied_; }
 
   double resolution() const { return resolution_; }
   const core::Aabb& bounds() const { return bounds_; }
@@ -68,11 +80,18 @@ class DistanceField {
  private:
   friend class SphereClearance;
   bool cellOf(const core::Vec3& p, int& i, int& j, int& k) const;
+  // Distances of the voxel box [lo, hi] (inclusive) written into dist_, from the sources in
+  // [slo, shi] (which contains it); the full build is the case box = source box = grid.
+  void computeWindow(const OccupancyMap& map, const int lo[3], const int hi[3], const int slo[3],
+                     const int shi[3]);
+  void updateBlocks(const int lo[3], const int hi[3]);
   std::size_t index(int i, int j, int k) const {
     return (static_cast<std::size_t>(k) * ny_ + j) * nx_ + i;
   }
 
   double resolution_ = 0.05;
+  double max_distance_ = std::numeric_limits<double>::infinity();
+  bool unknown_is_occupied_ = false;  // as requested (applies when the map's unknown is not free)
   core::Aabb bounds_;
   core::Vec3 origin_ = core::Vec3::Zero();  // corner of voxel (0, 0, 0)
   int nx_ = 0, ny_ = 0, nz_ = 0;

@@ -16,7 +16,20 @@ Rgb shadeHit(const world::RayHit& hit, const TextureParams& params) {
   const auto tj = static_cast<std::int64_t>(std::floor(hit.surface_uv.y() / tile));
   const std::uint64_t h =
       hashOf(params.seed, oid, static_cast<std::uint64_t>(ti), static_cast<std::uint64_t>(tj));
-  const double level = 0.25 + 0.75 * unitFromHash(h);
+  // A finer mosaic on top (detail_divisions per tile edge, +-detail_contrast): real surfaces have
+  // texture at every scale, and without it a camera 0.5 m from a wall sees a few flat tiles and
+  // nothing to track.
+  const int div = std::max(1, params.detail_divisions);
+  const double sub = tile / div;
+  const auto si = static_cast<std::int64_t>(std::floor(hit.surface_uv.x() / sub));
+  const auto sj = static_cast<std::int64_t>(std::floor(hit.surface_uv.y() / sub));
+  const double detail = div > 1 ? params.detail_contrast *
+                                      (2.0 * unitFromHash(hashOf(params.seed ^ 0xD37A11, oid,
+                                                                 static_cast<std::uint64_t>(si),
+                                                                 static_cast<std::uint64_t>(sj))) -
+                                       1.0)
+                                : 0.0;
+  const double level = (0.25 + 0.75 * unitFromHash(h)) * (1.0 + detail);
   // Base colour per object (ground: warm grey), slightly varied per tile.
   const std::uint64_t hc = hashOf(params.seed, oid, 0xC0104);
   std::array<double, 3> base = {0.75, 0.72, 0.66};

@@ -16,6 +16,8 @@ using Rgb = std::array<std::uint8_t, 3>;
 struct TextureParams {
   double tile_size_m = 0.15;         ///< mosaic tile edge on obstacles and platforms
   double ground_tile_size_m = 0.25;  ///< on the ground plane
+  int detail_divisions = 5;          ///< finer tiles per tile edge (1 = none)
+  double detail_contrast = 0.15;     ///< their brightness variation, +- fraction
   std::uint64_t seed = 0x6d6f7270;   ///< the scene's look; independent of the noise seed
 };
 

@@ -245,6 +245,18 @@ bool SlamSystem::needKeyframe(const core::Pose3& pose, int inliers) const {
          inliers < params_.keyframe_inlier_fraction * keyframe_inliers_;
 }
 
+FrameResult SlamSystem::lostFrame(FrameResult& out, std::chrono::steady_clock::time_point t0) {
+  flow_tracks_.clear();
+  prev_pyramid_.clear();
+  if (!lost_) ++stats_.tracking_losses;
+  lost_ = true;
+  velocity_.setZero();
+  out.status = TrackingStatus::kLost;
+  out.frontend_ms = msSince(t0);
+  stats_.frontend_ms_total += out.frontend_ms;
+  return out;
+}
+
 FrameResult SlamSystem::track(const RgbdInput& frame) {
   const auto t0 = std::chrono::steady_clock::now();
   FrameResult out;
@@ -252,14 +264,17 @@ FrameResult SlamSystem::track(const RgbdInput& frame) {
   ++stats_.frames;
   FrameFeatures f = extractor_.extract(frame, camera_);
   out.features = static_cast<int>(f.size());
-  const bool textured = out.features >= params_.min_features &&
-                        static_cast<int>(f.withDepth()) >= params_.min_depth_features;
+  // Tracking needs texture; depth only where a frame founds landmarks (the first keyframe,
+  // later keyframes): a view of far walls beyond the depth range still tracks by reprojection.
+  const bool textured = out.features >= params_.min_features;
+  const bool has_depth = static_cast<int>(f.withDepth()) >= params_.min_depth_features;
 
   std::optional<RefineResult> r;
   std::vector<int> votes;
   bool relocalized = false;
   if (textured) {
     if (keyframes_.empty()) {
+      if (!has_depth) return lostFrame(out, t0);
       RefineResult init;
       init.ok = true;
       init.camera_pose = initial_body_pose_ * camera_.body_to_camera;
@@ -278,17 +293,7 @@ FrameResult SlamSystem::track(const RgbdInput& frame) {
       relocalized = r.has_value();
     }
   }
-  if (!r) {
-    flow_tracks_.clear();
-    prev_pyramid_.clear();
-    if (!lost_) ++stats_.tracking_losses;
-    lost_ = true;
-    velocity_.setZero();
-    out.status = TrackingStatus::kLost;
-    out.frontend_ms = msSince(t0);
-    stats_.frontend_ms_total += out.frontend_ms;
-    return out;
-  }
+  if (!r) return lostFrame(out, t0);
   if (relocalized) ++stats_.relocalizations;
   out.status = relocalized ? TrackingStatus::kRelocalized : TrackingStatus::kTracking;
   const double dt = frame.stamp_s - last_stamp_;
@@ -312,7 +317,8 @@ FrameResult SlamSystem::track(const RgbdInput& frame) {
     // Loop neighbours that no longer see the view leave the local map.
     std::erase_if(loop_neighbours_, [&](int k) { return votes[static_cast<std::size_t>(k)] == 0; });
   }
-  if (keyframes_.empty() || needKeyframe(r->camera_pose, r->inliers) || relocalized) {
+  if (has_depth &&
+      (keyframes_.empty() || needKeyframe(r->camera_pose, r->inliers) || relocalized)) {
     const auto tb = std::chrono::steady_clock::now();
     addKeyframe(std::move(f), frame, *r, votes, out);
     ref = static_cast<int>(keyframes_.size()) - 1;

@@ -16,6 +16,7 @@
 //
 // Single-threaded and deterministic: the same frames give the same poses.
 
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -47,9 +48,9 @@ struct SlamParams {
   int flow_window_px = 15;
   int flow_levels = 1;
   int flow_iterations = 10;
-  int min_features = 40;  ///< fewer corners: the view has no texture -> lost
-  int min_depth_features = 25;
-  int min_inliers = 25;  ///< fewer pose inliers -> lost
+  int min_features = 20;        ///< fewer corners: the view has no texture -> lost
+  int min_depth_features = 25;  ///< fewer corners with depth: the frame makes no keyframe
+  int min_inliers = 15;         ///< fewer pose inliers -> lost
 
   // Keyframes
   double keyframe_translation_m = 0.25;
@@ -156,6 +157,7 @@ class SlamSystem {
   std::optional<RefineResult> poseFromKeyframe(const FrameFeatures& f, std::size_t kf,
                                                int min_inliers) const;
   bool needKeyframe(const core::Pose3& pose, int inliers) const;
+  FrameResult lostFrame(FrameResult& out, std::chrono::steady_clock::time_point t0);
   void addKeyframe(FrameFeatures f, const RgbdInput& frame, const RefineResult& r,
                    const std::vector<int>& votes, FrameResult& out);
   std::vector<StampedPose> keyframePoses() const;

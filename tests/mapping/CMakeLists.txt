@@ -12,3 +12,10 @@ morphnav_add_test(test_cli_map
   DEPS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli_map PRIVATE MORPHNAV_EXE="$<TARGET_FILE:morphnav>")
 add_dependencies(test_cli_map morphnav)
+morphnav_add_test(test_live_map
+  SOURCES test_live_map.cpp
+  DEPS morphnav::mapping morphnav::planning)
+# Measurement (not a test): live-map update cost vs a full rebuild; see src/mapping/README.md.
+add_executable(live_map_measure live_map_measure.cpp)
+target_link_libraries(live_map_measure PRIVATE morphnav::mapping)
+morphnav_target_options(live_map_measure)

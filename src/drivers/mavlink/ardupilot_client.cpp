@@ -73,10 +73,18 @@ std::uint32_t ArdupilotClient::bootMs() const {
 }
 
 template <class M>
-void ArdupilotClient::send(const M& msg, std::uint8_t compid) {
+bool ArdupilotClient::send(const M& msg, std::uint8_t compid) {
   FrameEncoder& enc = compid == cfg_.vision_compid ? vision_encoder_ : encoder_;
   const Frame f = enc.encode(msg, signingTimestamp());
-  link_.write(f.view());
+  // A datagram is all or nothing: a short write lost the frame.
+  const bool ok = link_.write(f.view()) == f.view().size();
+  ++(ok ? link_stats_.frames_sent : link_stats_.frames_write_failed);
+  return ok;
+}
+
+bool ArdupilotClient::ekfHasPosition() const {
+  if (!ekf_flags_) return true;  // no report (yet): trust LOCAL_POSITION_NED alone
+  return (*ekf_flags_ & ekf_flag::kPosHorizAbs) && !(*ekf_flags_ & ekf_flag::kConstPosMode);
 }
 
 void ArdupilotClient::event(FlightEventType type, std::string text) {
@@ -101,6 +109,9 @@ void ArdupilotClient::update() {
   }
 
   const std::int64_t now = clock_.nowNs();
+  if (state_.position && cfg_.position_timeout_s > 0 &&
+      now - last_local_position_ns_ > core::secondsToNs(cfg_.position_timeout_s))
+    state_.position.reset();  // a stale estimate is no estimate
   if (state_.connected && now - last_heartbeat_ns_ > core::secondsToNs(cfg_.link_timeout_s)) {
     state_.connected = false;
     event(FlightEventType::kLinkLost,
@@ -141,10 +152,15 @@ void ArdupilotClient::handle(const Message& m) {
       break;
     case LocalPositionNed::kId: {
       const auto lp = *m.as<LocalPositionNed>();
-      state_.position = core::nedToEnu(core::Vec3(lp.x, lp.y, lp.z));
+      last_local_position_ns_ = clock_.nowNs();
+      if (ekfHasPosition()) state_.position = core::nedToEnu(core::Vec3(lp.x, lp.y, lp.z));
       state_.velocity = core::nedToEnu(core::Vec3(lp.vx, lp.vy, lp.vz));
       break;
     }
+    case EkfStatusReport::kId:
+      ekf_flags_ = m.as<EkfStatusReport>()->flags;
+      if (!ekfHasPosition()) state_.position.reset();
+      break;
     case Attitude::kId:
       state_.yaw = core::yawNedToEnu(m.as<Attitude>()->yaw);
       break;
@@ -351,12 +367,19 @@ void ArdupilotClient::goTo(const core::Vec3& position, std::optional<double> yaw
 
 void ArdupilotClient::sendVisionPose(const core::Pose3& pose, double stamp_s) {
   const std::int64_t now = clock_.nowNs();
-  vision_times_ns_.push_back(now);
   while (!vision_times_ns_.empty() && now - vision_times_ns_.front() > 1'000'000'000)
     vision_times_ns_.pop_front();
+  // The EKF would take a NaN pose or a stamp running backwards as a reset: never send one.
+  if (!pose.position.allFinite() || !pose.orientation.coeffs().allFinite() ||
+      !std::isfinite(stamp_s) || (last_vision_ && stamp_s < last_vision_->second)) {
+    ++link_stats_.vision_rejected;
+    return;
+  }
   const core::Vec3 p = core::enuToNed(pose.position);
-  const core::Quat q = core::orientationEnuFluToNedFrd(pose.orientation);
-  const std::uint64_t usec = stamp_s > 0 ? static_cast<std::uint64_t>(stamp_s * 1e6) : 0;
+  const core::Quat q = core::orientationEnuFluToNedFrd(pose.orientation.normalized());
+  const std::uint64_t usec =
+      stamp_s > 0 ? static_cast<std::uint64_t>(std::llround(stamp_s * 1e6)) : 0;
+  bool sent = false;
   if (cfg_.vision_message == VisionMessage::kVisionPositionEstimate) {
     const core::Vec3 rpy = core::rpyOf(q);
     VisionPositionEstimate v;
@@ -366,7 +389,7 @@ void ArdupilotClient::sendVisionPose(const core::Pose3& pose, double stamp_s) {
     v.roll = static_cast<float>(rpy.x()), v.pitch = static_cast<float>(rpy.y());
     v.yaw = static_cast<float>(rpy.z());
     v.covariance[0] = std::numeric_limits<float>::quiet_NaN();  // unknown covariance
-    send(v, cfg_.vision_compid);
+    sent = send(v, cfg_.vision_compid);
   } else {
     Odometry o;
     o.time_usec = usec;
@@ -387,7 +410,11 @@ void ArdupilotClient::sendVisionPose(const core::Pose3& pose, double stamp_s) {
     o.vz = static_cast<float>(v_body.z());
     o.pose_covariance[0] = std::numeric_limits<float>::quiet_NaN();
     o.velocity_covariance[0] = std::numeric_limits<float>::quiet_NaN();
-    send(o, cfg_.vision_compid);
+    sent = send(o, cfg_.vision_compid);
+  }
+  if (sent) {
+    ++link_stats_.vision_frames_sent;
+    vision_times_ns_.push_back(now);
   }
   last_vision_ = {pose, stamp_s};
 }

@@ -39,8 +39,14 @@ struct ClientConfig {
   double link_timeout_s = 3.0;     ///< no autopilot heartbeat for this long = link lost
   double command_timeout_s = 1.5;  ///< per attempt, waiting for COMMAND_ACK
   int command_retries = 2;         ///< resends after the first attempt
-  std::vector<StreamRequest> streams = {
-      {32, 10.0}, {30, 10.0}, {245, 2.0}, {147, 1.0}};  // LOCAL_POSITION_NED, ATTITUDE, ...
+  std::vector<StreamRequest> streams = {{32, 10.0},
+                                        {30, 10.0},
+                                        {245, 2.0},
+                                        {147, 1.0},
+                                        {193, 2.0}};  // LOCAL_POSITION_NED, ATTITUDE, ...
+  /// FlightState::position is dropped when LOCAL_POSITION_NED is this old (ArduPilot stops
+  /// sending it without a position estimate) or EKF_STATUS_REPORT says no position; 0 = never.
+  double position_timeout_s = 1.0;
   VisionMessage vision_message = VisionMessage::kVisionPositionEstimate;
   std::uint8_t vision_compid = 197;     ///< MAV_COMP_ID_VISUAL_INERTIAL_ODOMETRY
   std::optional<GeoOrigin> ekf_origin;  ///< sent once per connection when set (no-GPS flight)
@@ -49,6 +55,14 @@ struct ClientConfig {
   /// Signing timestamp (10 us since 2015-01-01) at clock time 0; the app sets it from UTC.
   std::uint64_t signing_timestamp_at_clock_zero = 0;
   std::size_t max_read_bytes_per_update = 64 * 1024;
+};
+
+/// What the client put on the link (ParserStats counts what it read).
+struct LinkStats {
+  std::uint64_t frames_sent = 0;          ///< accepted whole by the transport
+  std::uint64_t frames_write_failed = 0;  ///< refused or cut short by the transport
+  std::uint64_t vision_frames_sent = 0;   ///< VISION_POSITION_ESTIMATE / ODOMETRY accepted
+  std::uint64_t vision_rejected = 0;      ///< poses not sent: non-finite or stamp going back
 };
 
 class ArdupilotClient final : public robot::FlightController {
@@ -68,10 +82,15 @@ class ArdupilotClient final : public robot::FlightController {
   robot::CommandStatus commandStatus(robot::CommandTicket ticket) const override;
 
   void goTo(const core::Vec3& position, std::optional<double> yaw) override;
+  /// VISION_POSITION_ESTIMATE (or ODOMETRY): usec = stamp_s (capture time, clock seconds) in
+  /// µs, pose ENU/FLU -> LOCAL_NED/FRD, covariance unknown (NaN first element).
   void sendVisionPose(const core::Pose3& pose, double stamp_s) override;
 
-  /// Sent-pose rate over the last second of clock time (the EKF wants >= 4 Hz).
+  /// Vision frames actually sent over the last second of clock time (the EKF wants >= 4 Hz).
   double visionRateHz() const;
+  const LinkStats& linkStats() const { return link_stats_; }
+  /// Latest EKF_STATUS_REPORT flags (ekf_flag::*), if one arrived.
+  std::optional<std::uint16_t> ekfFlags() const { return ekf_flags_; }
   const ParserStats& parserStats() const { return parser_.stats(); }
   std::uint8_t targetSystem() const { return target_sysid_; }
   std::uint8_t targetComponent() const { return target_compid_; }
@@ -96,7 +115,8 @@ class ArdupilotClient final : public robot::FlightController {
   void serviceCommands();
   void onConnected();
   template <class M>
-  void send(const M& msg, std::uint8_t compid = 0);
+  bool send(const M& msg, std::uint8_t compid = 0);
+  bool ekfHasPosition() const;
   void event(robot::FlightEventType type, std::string text);
   std::uint64_t signingTimestamp() const;
   std::uint32_t bootMs() const;
@@ -123,6 +143,9 @@ class ArdupilotClient final : public robot::FlightController {
   std::int64_t next_origin_ns_ = 0;
   std::deque<std::int64_t> vision_times_ns_;
   std::optional<std::pair<core::Pose3, double>> last_vision_;
+  LinkStats link_stats_;
+  std::optional<std::uint16_t> ekf_flags_;
+  std::int64_t last_local_position_ns_ = 0;
 };
 
 }  // namespace morphnav::drivers::mavlink

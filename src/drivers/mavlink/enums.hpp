@@ -87,6 +87,19 @@ constexpr std::uint16_t kPositionAndYaw = 2552;  // 0x09F8: as above but use yaw
 constexpr std::uint16_t kIgnoreYaw = 1024;
 }  // namespace type_mask
 
+namespace ekf_flag {  // EKF_STATUS_FLAGS (ardupilotmega.xml)
+constexpr std::uint16_t kAttitude = 1;
+constexpr std::uint16_t kVelocityHoriz = 2;
+constexpr std::uint16_t kVelocityVert = 4;
+constexpr std::uint16_t kPosHorizRel = 8;
+constexpr std::uint16_t kPosHorizAbs = 16;
+constexpr std::uint16_t kPosVertAbs = 32;
+constexpr std::uint16_t kPosVertAgl = 64;
+constexpr std::uint16_t kConstPosMode = 128;
+constexpr std::uint16_t kPredPosHorizRel = 256;
+constexpr std::uint16_t kPredPosHorizAbs = 512;
+}  // namespace ekf_flag
+
 namespace mav_severity {
 constexpr std::uint8_t kCritical = 2;
 constexpr std::uint8_t kWarning = 4;

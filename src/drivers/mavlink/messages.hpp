@@ -265,6 +265,23 @@ struct BatteryStatus {
   }
 };
 
+struct EkfStatusReport {  // ardupilotmega.xml
+  static constexpr std::uint32_t kId = 193;
+  static constexpr const char* kName = "EKF_STATUS_REPORT";
+  std::uint16_t flags = 0;  ///< EKF_STATUS_FLAGS (enums.hpp ekf_flag)
+  float velocity_variance = 0, pos_horiz_variance = 0, pos_vert_variance = 0, compass_variance = 0,
+        terrain_alt_variance = 0, airspeed_variance = 0;
+  template <class S, class V>
+  static void describe(S& m, V& v) {
+    v("flags", m.flags), v("velocity_variance", m.velocity_variance);
+    v("pos_horiz_variance", m.pos_horiz_variance), v("pos_vert_variance", m.pos_vert_variance);
+    v("compass_variance", m.compass_variance);
+    v("terrain_alt_variance", m.terrain_alt_variance);
+    v.extensions();
+    v("airspeed_variance", m.airspeed_variance);
+  }
+};
+
 struct HomePosition {
   static constexpr std::uint32_t kId = 242;
   static constexpr const char* kName = "HOME_POSITION";
@@ -338,6 +355,7 @@ using AllMessages =
     MessageList<Heartbeat, SysStatus, SetMode, Attitude, LocalPositionNed, GlobalPositionInt,
                 SetGpsGlobalOrigin, GpsGlobalOrigin, CommandInt, CommandLong, CommandAck,
                 SetPositionTargetLocalNed, PositionTargetLocalNed, VisionPositionEstimate,
-                BatteryStatus, HomePosition, ExtendedSysState, StatusText, Odometry>;
+                BatteryStatus, EkfStatusReport, HomePosition, ExtendedSysState, StatusText,
+                Odometry>;
 
 }  // namespace morphnav::drivers::mavlink

@@ -25,6 +25,7 @@ bool streamable(std::uint32_t id) {
     case mav::PositionTargetLocalNed::kId:
     case mav::BatteryStatus::kId:
     case mav::ExtendedSysState::kId:
+    case mav::EkfStatusReport::kId:
     case mav::Heartbeat::kId:
       return true;
     default:
@@ -42,7 +43,8 @@ SimArduCopter::SimArduCopter(drivers::ByteStream& link, Airframe& airframe,
       encoder_(config.sysid, config.compid),
       start_ns_(clock.nowNs()),
       next_heartbeat_ns_(clock.nowNs()),
-      mode_(config.initial_mode) {}
+      mode_(config.initial_mode),
+      nav_(config.ext_nav) {}
 
 std::uint32_t SimArduCopter::bootMs() const {
   return static_cast<std::uint32_t>((clock_.nowNs() - start_ns_) / 1'000'000);
@@ -55,10 +57,13 @@ void SimArduCopter::send(const M& m) {
 }
 
 void SimArduCopter::update() {
+  nav_.recordTruth(clock_.nowNs(), airframe_.state());
   std::array<std::uint8_t, 4096> buf;
   for (std::size_t n; (n = link_.read(buf)) > 0;)
     parser_.parse({buf.data(), n}, [this](const mav::Message& m) { handle(m); });
   updateLandedState();
+  updateEkfHealth();
+  commandTarget(false);
 
   const std::int64_t now = clock_.nowNs();
   if (now >= next_heartbeat_ns_) {
@@ -79,13 +84,14 @@ void SimArduCopter::updateLandedState() {
   const std::int64_t now = clock_.nowNs();
   switch (landed_) {
     case MavLandedState::kTakeoff:
-      if (s.position.z() >= takeoff_target_z_ - cfg_.takeoff_tolerance_m)
+      if (estimate().position.z() >= takeoff_target_z_ - cfg_.takeoff_tolerance_m)
         landed_ = MavLandedState::kInAir;
       break;
     case MavLandedState::kInAir:
     case MavLandedState::kLanding:
       if (s.landed) {
         landed_ = MavLandedState::kOnGround;
+        guided_target_.reset();
         // LAND mode disarms once on the ground, as ArduCopter does.
         if (mode_ == mav::copter_mode::kLand && s.armed) airframe_.disarmMotors();
         armed_on_ground_since_ns_ = now;
@@ -132,7 +138,7 @@ void SimArduCopter::handle(const mav::Message& m) {
     }
     case mav::VisionPositionEstimate::kId:
     case mav::Odometry::kId:
-      ++vision_count_;
+      onVision(m);
       break;
     case mav::Heartbeat::kId:
       gcs_sysid_ = m.sysid;
@@ -179,9 +185,12 @@ std::uint8_t SimArduCopter::doSetMode(std::uint32_t mode) {
   if (mode == mav::copter_mode::kLand && !s.landed) {
     airframe_.land();
     landed_ = MavLandedState::kLanding;
+    guided_target_.reset();
   } else if (mode_ == mav::copter_mode::kLand && mode != mode_ && !s.landed) {
     airframe_.setPositionTarget(s.position, std::nullopt);  // leaving LAND: hold here
     landed_ = MavLandedState::kInAir;
+    guided_target_ = GuidedTarget{estimate().position, std::nullopt};
+    applied_offset_ = -nav_.positionError(), applied_yaw_offset_ = -nav_.yawError();
   }
   mode_ = mode;
   return res(MavResult::kAccepted);
@@ -199,6 +208,10 @@ std::uint8_t SimArduCopter::doArm(bool arm, bool force) {
       statusText(mav::mav_severity::kCritical, "Arm: Mode not armable");
       return res(MavResult::kFailed);
     }
+    if (mode_ == mav::copter_mode::kGuided && !nav_.healthy(clock_.nowNs())) {
+      statusText(mav::mav_severity::kCritical, "PreArm: Need Position Estimate");
+      return res(MavResult::kFailed);
+    }
     if (!airframe_.armMotors()) return res(MavResult::kFailed);
     landed_ = MavLandedState::kOnGround;
     armed_on_ground_since_ns_ = clock_.nowNs();
@@ -214,10 +227,11 @@ std::uint8_t SimArduCopter::doTakeoff(float altitude_m) {
   // that allows it (GUIDED here) and with a positive altitude.
   const AirframeState s = airframe_.state();
   if (mode_ != mav::copter_mode::kGuided || !s.armed || landed_ != MavLandedState::kOnGround ||
-      !(altitude_m > 0.0f) || !std::isfinite(altitude_m))
+      !(altitude_m > 0.0f) || !std::isfinite(altitude_m) || !nav_.healthy(clock_.nowNs()))
     return res(MavResult::kFailed);
   if (!airframe_.takeoff(altitude_m)) return res(MavResult::kFailed);
-  takeoff_target_z_ = s.position.z() + altitude_m;
+  takeoff_target_z_ = estimate().position.z() + altitude_m;
+  guided_target_.reset();  // a new flight starts from its own climb
   landed_ = MavLandedState::kTakeoff;
   return res(MavResult::kAccepted);
 }
@@ -246,7 +260,8 @@ void SimArduCopter::onTarget(const mav::SetPositionTargetLocalNed& t) {
   std::optional<double> yaw;
   if (!(t.type_mask & mav::type_mask::kIgnoreYaw) && std::isfinite(t.yaw))
     yaw = core::yawNedToEnu(t.yaw);
-  airframe_.setPositionTarget(enu, yaw);
+  guided_target_ = GuidedTarget{enu, yaw};
+  commandTarget(true);
   mav::PositionTargetLocalNed echo;
   static_cast<mav::LocalTarget&>(echo) = t;
   echo.time_boot_ms = bootMs();
@@ -291,7 +306,9 @@ bool SimArduCopter::sendStream(std::uint32_t msgid) {
       return true;
     }
     case mav::LocalPositionNed::kId: {
-      const core::Vec3 p = core::enuToNed(s.position), v = core::enuToNed(s.velocity);
+      const NavEstimate est = estimate();
+      if (!est.healthy) return true;  // ArduPilot sends no LOCAL_POSITION_NED without a position
+      const core::Vec3 p = core::enuToNed(est.position), v = core::enuToNed(s.velocity);
       mav::LocalPositionNed lp;
       lp.time_boot_ms = bootMs();
       lp.x = float(p.x()), lp.y = float(p.y()), lp.z = float(p.z());
@@ -303,7 +320,9 @@ bool SimArduCopter::sendStream(std::uint32_t msgid) {
       const core::Vec3 rpy = core::rpyOf(core::orientationEnuFluToNedFrd(s.orientation));
       mav::Attitude a;
       a.time_boot_ms = bootMs();
-      a.roll = float(rpy.x()), a.pitch = float(rpy.y()), a.yaw = float(rpy.z());
+      // Roll/pitch from the IMU (truth); yaw is the estimate's (ENU error = -NED error).
+      a.roll = float(rpy.x()), a.pitch = float(rpy.y());
+      a.yaw = float(core::wrapAngle(rpy.z() - nav_.yawError()));
       // FLU -> FRD body rates: y and z flip sign.
       a.rollspeed = float(s.body_rates.x()), a.pitchspeed = float(-s.body_rates.y());
       a.yawspeed = float(-s.body_rates.z());
@@ -341,6 +360,20 @@ bool SimArduCopter::sendStream(std::uint32_t msgid) {
     case mav::PositionTargetLocalNed::kId:
       if (last_target_) send(*last_target_);
       return true;
+    case mav::EkfStatusReport::kId: {
+      namespace f = mav::ekf_flag;
+      mav::EkfStatusReport r;
+      r.flags = f::kAttitude | f::kVelocityHoriz | f::kVelocityVert;  // IMU-propagated
+      if (estimate().healthy) {
+        r.flags |= f::kPosHorizRel | f::kPosHorizAbs | f::kPosVertAbs | f::kPredPosHorizRel |
+                   f::kPredPosHorizAbs;
+      } else {
+        r.flags |= f::kConstPosMode;
+        r.pos_horiz_variance = r.pos_vert_variance = 1.0f;  // test ratio at the failsafe limit
+      }
+      send(r);
+      return true;
+    }
     default:
       return false;
   }

@@ -6,8 +6,14 @@
 //
 // Modelled: DO_SET_MODE / SET_MODE, COMPONENT_ARM_DISARM, NAV_TAKEOFF, NAV_LAND,
 // SET_MESSAGE_INTERVAL, REQUEST_MESSAGE, SET_POSITION_TARGET_LOCAL_NED (position fields, frame
-// LOCAL_NED), SET_GPS_GLOBAL_ORIGIN, vision input (counted). Not modelled: velocity/accel
-// set-points, failsafes, parameters, missions.
+// LOCAL_NED), SET_GPS_GLOBAL_ORIGIN, vision input (VISION_POSITION_ESTIMATE / ODOMETRY: counted,
+// and fused when `ext_nav` selects ExternalNav, see ext_nav_estimate.hpp), EKF_STATUS_REPORT,
+// the EKF failsafe (LAND). Not modelled: velocity/accel set-points, other failsafes,
+// parameters, missions.
+//
+// Fusion: the airframe's own controller flies on (delayed) ground truth, so the FC makes it
+// hold where the *estimate* is at the target: it commands target - (est - truth), re-sent when
+// that offset moves by more than 1 cm / 0.01 rad.
 
 #include <cstdint>
 #include <map>
@@ -20,6 +26,7 @@
 #include "drivers/mavlink/parser.hpp"
 #include "drivers/transport/byte_stream.hpp"
 #include "sim/fc/airframe.hpp"
+#include "sim/fc/ext_nav_estimate.hpp"
 
 namespace morphnav::sim::fc {
 
@@ -30,6 +37,12 @@ struct SimFcConfig {
   double takeoff_tolerance_m = 0.1;  ///< takeoff complete this close to the altitude
   double disarm_delay_s = 10.0;      ///< ArduCopter DISARM_DELAY: armed on ground, no takeoff
   std::uint32_t initial_mode = drivers::mavlink::copter_mode::kStabilize;
+  /// EK3_SRC1_POSXY / POSZ / YAW: default GPS / baro / compass = ground truth (as before);
+  /// ExtNavConfig::externalNav() = 6 / 6 / 6, the vision pose.
+  ExtNavConfig ext_nav;
+  /// FS_EKF_ACTION = 1: in the air without a position estimate for `ekf_failsafe_s`, LAND.
+  bool ekf_failsafe_land = true;
+  double ekf_failsafe_s = 1.0;
 };
 
 /// Fault injection for tests.
@@ -53,6 +66,9 @@ class SimArduCopter {
   /// Requested stream intervals, s (msgid -> period).
   const std::map<std::uint32_t, double>& intervals() const { return intervals_; }
   int visionMessagesReceived() const { return vision_count_; }
+  /// The position/yaw estimate the FC flies on and reports (truth when ext_nav is off).
+  NavEstimate estimate() const;
+  const ExtNavEstimator& extNav() const { return nav_; }
   int acksDropped() const { return acks_dropped_; }
   const drivers::mavlink::ParserStats& parserStats() const { return parser_.stats(); }
 
@@ -69,6 +85,9 @@ class SimArduCopter {
   void statusText(std::uint8_t severity, const std::string& text);
   bool sendStream(std::uint32_t msgid);
   void updateLandedState();
+  void onVision(const drivers::mavlink::Message& m);
+  void commandTarget(bool force);
+  void updateEkfHealth();
   template <class M>
   void send(const M& m);
   std::uint32_t bootMs() const;
@@ -93,6 +112,16 @@ class SimArduCopter {
   std::uint8_t gcs_sysid_ = 0;
   std::uint8_t gcs_compid_ = 0;
   int vision_count_ = 0;
+  ExtNavEstimator nav_;
+  bool nav_was_healthy_ = false;
+  std::optional<std::int64_t> nav_bad_since_ns_;
+  struct GuidedTarget {
+    core::Vec3 position;  ///< ENU, in the estimate's frame
+    std::optional<double> yaw;
+  };
+  std::optional<GuidedTarget> guided_target_;
+  core::Vec3 applied_offset_ = core::Vec3::Zero();  ///< truth - estimate last commanded
+  double applied_yaw_offset_ = 0.0;
   int acks_dropped_ = 0;
 };
 

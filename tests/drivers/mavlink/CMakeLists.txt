@@ -17,3 +17,7 @@ morphnav_add_test(test_mavlink_interop
   SOURCES test_interop.cpp
   DEPS morphnav::mavlink nlohmann_json::nlohmann_json
   LABELS interop)
+# Vision pose to the autopilot: wire bytes, and the simulated ArduCopter fusing it (EK3 ExtNav).
+morphnav_add_test(test_mavlink_vision
+  SOURCES test_vision.cpp
+  DEPS morphnav::mavlink morphnav::sim_fc morphnav::sim)

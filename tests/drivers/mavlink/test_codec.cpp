@@ -60,13 +60,14 @@ TEST(MavlinkCrc, CrcExtraTableFromFieldLists) {
     std::uint32_t id;
     int len, min_len, crc_extra;
   };
-  // Reference table (c_library_v2 *_LEN, *_MIN_LEN, *_CRC).
+  // Reference table (c_library_v2 *_LEN, *_MIN_LEN, *_CRC; EKF_STATUS_REPORT from ArduPilot's
+  // generated ardupilotmega/mavlink_msg_ekf_status_report.h: 26, 22, 71).
   const Row rows[] = {
-      {0, 9, 9, 50},     {1, 43, 31, 124},    {11, 6, 6, 89},     {30, 28, 28, 39},
-      {32, 28, 28, 185}, {33, 28, 28, 104},   {48, 21, 13, 41},   {49, 20, 12, 39},
-      {75, 35, 35, 158}, {76, 33, 33, 152},   {77, 10, 3, 143},   {84, 53, 53, 143},
-      {85, 51, 51, 140}, {102, 117, 32, 158}, {147, 54, 36, 154}, {242, 60, 52, 104},
-      {245, 2, 2, 130},  {253, 54, 51, 83},   {331, 233, 230, 91}};
+      {0, 9, 9, 50},      {1, 43, 31, 124},    {11, 6, 6, 89},     {30, 28, 28, 39},
+      {32, 28, 28, 185},  {33, 28, 28, 104},   {48, 21, 13, 41},   {49, 20, 12, 39},
+      {75, 35, 35, 158},  {76, 33, 33, 152},   {77, 10, 3, 143},   {84, 53, 53, 143},
+      {85, 51, 51, 140},  {102, 117, 32, 158}, {147, 54, 36, 154}, {193, 26, 22, 71},
+      {242, 60, 52, 104}, {245, 2, 2, 130},    {253, 54, 51, 83},  {331, 233, 230, 91}};
   EXPECT_EQ(allLayouts().size(), std::size(rows));
   for (const Row& r : rows) {
     const MessageLayout* l = findLayout(r.id);

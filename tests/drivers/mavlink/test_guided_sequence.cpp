@@ -202,6 +202,6 @@ TEST(GuidedSequence, MessageIntervalsHonoured) {
   const auto hb_and_all = [&] { return rig.client->parserStats().frames() - before; };
   rig.runUntil([] { return false; }, 10.0);
   // 10 s at LOCAL_POSITION_NED 10 Hz + ATTITUDE 10 Hz + EXT_SYS_STATE 2 Hz + BATTERY 1 Hz +
-  // HEARTBEAT 1 Hz = 240 frames.
-  EXPECT_NEAR(static_cast<double>(hb_and_all()), 240.0, 3.0);
+  // EKF_STATUS_REPORT 2 Hz + HEARTBEAT 1 Hz = 260 frames.
+  EXPECT_NEAR(static_cast<double>(hb_and_all()), 260.0, 3.0);
 }

@@ -9,7 +9,7 @@
 #include "robot/localization.hpp"
 #include "sim/simulation.hpp"
 
-namespace morphnav::mission {
+namespace morphnav::stack {
 
 class SimPoseLocalization final : public robot::Localization {
  public:
@@ -50,4 +50,4 @@ class FaultyLocalization final : public robot::Localization {
   std::optional<robot::PoseEstimate> latest_;
 };
 
-}  // namespace morphnav::mission
+}  // namespace morphnav::stack

@@ -1,6 +1,6 @@
-#include "slam_camera.hpp"
+#include "stack/slam_camera.hpp"
 
-namespace morphnav::cli {
+namespace morphnav::stack {
 
 slam::CameraModel slamCameraModel(const robot::CameraProfile& c) {
   slam::CameraModel m;
@@ -20,4 +20,4 @@ slam::TumCameraInfo tumCameraInfo(const robot::CameraProfile& c) {
   return info;
 }
 
-}  // namespace morphnav::cli
+}  // namespace morphnav::stack

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "mission/sim_runner.hpp"
+#include "stack/sim_runner.hpp"
 
 using namespace morphnav;
 using mission::Policy;
@@ -11,18 +11,18 @@ using mission::State;
 
 namespace {
 
-mission::MissionWorld& castArena() {
-  static mission::MissionWorld w(world::loadBuiltinScenario("cast_arena"));
+stack::MissionWorld& castArena() {
+  static stack::MissionWorld w(world::loadBuiltinScenario("cast_arena"));
   return w;
 }
 
-const mission::RunResult& run(Policy p) {
-  static std::optional<mission::RunResult> gf, eo;
+const stack::RunResult& run(Policy p) {
+  static std::optional<stack::RunResult> gf, eo;
   auto& slot = p == Policy::kGroundFirst ? gf : eo;
   if (!slot) {
-    mission::RunOptions opt;
+    stack::RunOptions opt;
     opt.policy = p;
-    slot = mission::runSimMission(castArena(), opt);
+    slot = stack::runSimMission(castArena(), opt);
   }
   return *slot;
 }
@@ -75,10 +75,10 @@ TEST(PaperExperiment, PredictionWithinFifteenPercentOfTheBattery) {
 }
 
 TEST(PaperExperiment, DeterministicForASeed) {
-  mission::RunOptions opt;
+  stack::RunOptions opt;
   opt.seed = 3;
-  const auto a = mission::runSimMission(castArena(), opt);
-  const auto b = mission::runSimMission(castArena(), opt);
+  const auto a = stack::runSimMission(castArena(), opt);
+  const auto b = stack::runSimMission(castArena(), opt);
   EXPECT_EQ(a.trajectory_csv, b.trajectory_csv);
   EXPECT_EQ(a.transitions.size(), b.transitions.size());
 }

@@ -1,4 +1,4 @@
-#include "mission/sim_runner.hpp"
+#include "stack/sim_runner.hpp"
 
 #include <poll.h>
 
@@ -14,8 +14,12 @@
 #include "sim/fc/vehicle_airframe.hpp"
 #include "sim/mcu/simulated_mcu.hpp"
 #include "sim/mcu/vehicle_base_hardware.hpp"
+#include "stack/slam_camera.hpp"
 
-namespace morphnav::mission {
+namespace morphnav::stack {
+
+using mission::Executive;
+using mission::policyName;
 
 namespace {
 
@@ -77,8 +81,15 @@ const planning::MultiModalPlanner& MissionWorld::multimodal() {
 RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
   core::RealClock wall;
   const world::Scenario& sc = mw.scenario();
-  sim::SimParams sp;
+  const bool use_slam = opt.perception == Perception::kSlam;
+  // The SLAM sees the profile's camera; the ground-truth run renders nothing.
+  sim::SimParams sp = use_slam ? sim::simParamsForProfile(sc.robot) : sim::SimParams{};
   sp.seed = opt.seed;
+  if (use_slam) {
+    sp.camera.enabled = true;
+    if (opt.camera_width > 0) sp.camera.width = opt.camera_width;
+    if (opt.camera_height > 0) sp.camera.height = opt.camera_height;
+  }
   if (opt.faults.battery_soc) sp.battery.initial_soc = *opt.faults.battery_soc;
   sim::Simulation sim = sim::Simulation::fromScenario(sc, sp);
   core::SimClock& clock = sim.clock();
@@ -88,7 +99,11 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
   auto client_socket =
       drivers::UdpSocket::connect("127.0.0.1:" + std::to_string(fc_socket.localPort()));
   sim::fc::VehicleAirframe airframe(sim.vehicle());
-  sim::fc::SimArduCopter fc_sim(fc_socket, airframe, clock);
+  sim::fc::SimFcConfig fc_config;
+  // With the SLAM, the autopilot fuses the vision pose (EK3_SRC1_POSXY/POSZ/YAW = 6) instead of
+  // its own ground-truth estimate, as an indoor ArduCopter without GPS does.
+  if (use_slam) fc_config.ext_nav = sim::fc::ExtNavConfig::externalNav();
+  sim::fc::SimArduCopter fc_sim(fc_socket, airframe, clock, fc_config);
   drivers::mavlink::ArdupilotClient fc(client_socket, clock);
 
   // MCU: firmware on the pty master <-> real host driver on the slave tty.
@@ -101,16 +116,25 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
   sim::mcu::SimulatedMcu mcu(hal, clock, mcu_line);
 
   SimPoseLocalization truth(sim, opt.localization_sigma_m, opt.seed);
+  std::optional<SlamLocalization> slam_loc;
+  if (use_slam) {
+    robot::CameraProfile cam = sc.robot.camera;
+    cam.width = sp.camera.width;
+    cam.height = sp.camera.height;
+    slam_loc.emplace(sim, slamCameraModel(cam));
+  }
   LocalizationFaults lf;
   lf.drop_after_s = opt.faults.loc_drop_at;
   lf.jump_at_s = opt.faults.loc_jump_at;
-  FaultyLocalization loc(truth, clock, lf);
+  FaultyLocalization loc(use_slam ? static_cast<robot::Localization&>(*slam_loc) : truth, clock,
+                         lf);
 
   const planning::MultiModalPlanner* mm =
       opt.policy == Policy::kEnergyOptimal ? &mw.multimodal() : nullptr;
   const double wall_start = wall.now();  // the roadmap is built once per scenario, not per run
   Executive exec({&clock, &fc, &base, &loc, &sc, &mw.maps(), mm}, opt.policy, opt.executive);
 
+  double last_vision_s = -1.0;
   auto pump = [&] {
     fc_sim.update();
     fc.update();
@@ -126,6 +150,15 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
       base.update();
     }
     loc.update();
+    // The vision pose relay (mavros' vision_pose): every new SLAM pose to the autopilot, with
+    // its capture time.
+    if (slam_loc) {
+      const auto e = slam_loc->latest();
+      if (e && e->stamp_s > last_vision_s) {
+        fc.sendVisionPose(e->pose, e->stamp_s);
+        last_vision_s = e->stamp_s;
+      }
+    }
   };
 
   RunResult out;
@@ -195,6 +228,10 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
   out.sim_time_s = sim.time();
   out.wall_time_s = wall.now() - wall_start;
   out.trajectory_csv = sim.trajectoryCsv();
+  if (slam_loc) {
+    out.slam = slam_loc->accuracy();
+    out.slam_stats = slam_loc->slam().stats();
+  }
   const sim::AirState air = sim.vehicle().airState();
   out.final_position = sim.vehicle().pose().position;
   out.final_speed = sim.vehicle().velocity().norm();
@@ -262,4 +299,4 @@ FaultSpec parseFaultSpec(const std::string& text) {
   return f;
 }
 
-}  // namespace morphnav::mission
+}  // namespace morphnav::stack

@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
-#include "mission/sim_runner.hpp"
+#include "stack/sim_runner.hpp"
 
-using namespace morphnav::mission;
+using namespace morphnav::stack;
 
 TEST(FaultSpec, ParsesEveryFault) {
   const auto f = parseFaultSpec(

@@ -1,4 +1,4 @@
-// The SLAM camera model built from the robot profile (apps/slam_camera) against the simulator
+// The SLAM camera model built from the robot profile (stack/slam_camera) against the simulator
 // rendering with the same profile block: same rays, same mount, and box edges rendered at the
 // pixels the SLAM model projects them to (this checks the half-pixel convention: the sim's
 // pixel u spans [u, u+1) with cx = w/2, OpenCV's centre of pixel u is u with cx = w/2 - 0.5).
@@ -6,10 +6,10 @@
 
 #include <cmath>
 
+#include "../sim/sim_test_util.hpp"
 #include "sim/rgbd_camera.hpp"
 #include "sim/sim_params.hpp"
-#include "sim_test_util.hpp"
-#include "slam_camera.hpp"
+#include "stack/slam_camera.hpp"
 
 using namespace morphnav;
 using core::Vec3;
@@ -29,7 +29,7 @@ TEST(SlamCamera, RaysAndMountAgreeWithTheSimulator) {
   robot::CameraProfile prof = robot::builtinM4Profile().camera;  // 640x480, pitch 0
   prof.mount_pitch_rad = 0.2;
   const sim::RgbdCamera cam(quiet(prof), 1);
-  const slam::CameraModel model = cli::slamCameraModel(prof);
+  const slam::CameraModel model = stack::slamCameraModel(prof);
   const auto& k = cam.intrinsics();
   EXPECT_EQ(model.intrinsics.width, 640);
   EXPECT_DOUBLE_EQ(model.intrinsics.cx, 319.5);
@@ -50,7 +50,7 @@ TEST(SlamCamera, BoxEdgesRenderWhereTheSlamModelProjectsThem) {
   prof.width = 160;
   prof.height = 120;
   sim::RgbdCamera cam(quiet(prof), 1);
-  const slam::CameraModel model = cli::slamCameraModel(prof);
+  const slam::CameraModel model = stack::slamCameraModel(prof);
   const auto& k = model.intrinsics;
   // Body at the origin looking along +x: the optical centre is at (0.35, 0, 0.25). A box face
   // at x = 3 is 2.65 m deep. Place its left edge at u = 50.25 and its top edge at v = 20.75

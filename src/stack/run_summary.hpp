@@ -6,12 +6,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "mission/sim_runner.hpp"
+#include "stack/sim_runner.hpp"
 
-namespace morphnav::mission {
+namespace morphnav::stack {
 
 nlohmann::json summaryJson(const RunResult& r);
 /// Writes summary.json and trajectory.csv into `dir` (created). Throws std::runtime_error.
 void writeRunDirectory(const RunResult& r, const std::filesystem::path& dir);
 
-}  // namespace morphnav::mission
+}  // namespace morphnav::stack

@@ -4,31 +4,31 @@
 // the localization stops or jumps.
 #include <gtest/gtest.h>
 
-#include "mission/sim_runner.hpp"
+#include "stack/sim_runner.hpp"
 
 using namespace morphnav;
 
 namespace {
 
-mission::MissionWorld& castArena() {
-  static mission::MissionWorld w(world::loadBuiltinScenario("cast_arena"));
+stack::MissionWorld& castArena() {
+  static stack::MissionWorld w(world::loadBuiltinScenario("cast_arena"));
   return w;
 }
 
-mission::RunResult runWith(const std::string& faults, mission::ExecutiveParams ep = {}) {
-  mission::RunOptions opt;
-  opt.faults = mission::parseFaultSpec(faults);
+stack::RunResult runWith(const std::string& faults, mission::ExecutiveParams ep = {}) {
+  stack::RunOptions opt;
+  opt.faults = stack::parseFaultSpec(faults);
   opt.executive = ep;
-  return mission::runSimMission(castArena(), opt);
+  return stack::runSimMission(castArena(), opt);
 }
 
-bool loggedReason(const mission::RunResult& r, const std::string& text) {
+bool loggedReason(const stack::RunResult& r, const std::string& text) {
   for (const auto& t : r.transitions)
     if (t.reason.find(text) != std::string::npos) return true;
   return false;
 }
 
-void expectOnTheGroundDisarmed(const mission::RunResult& r) {
+void expectOnTheGroundDisarmed(const stack::RunResult& r) {
   EXPECT_TRUE(r.final_landed);
   EXPECT_FALSE(r.final_armed);
   EXPECT_LT(r.final_speed, 0.05);

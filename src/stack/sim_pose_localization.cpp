@@ -1,8 +1,8 @@
-#include "mission/sim_pose_localization.hpp"
+#include "stack/sim_pose_localization.hpp"
 
 #include "sim/rng.hpp"
 
-namespace morphnav::mission {
+namespace morphnav::stack {
 
 SimPoseLocalization::SimPoseLocalization(const sim::Simulation& sim, double sigma_m,
                                          std::uint64_t seed, double rate_hz)
@@ -37,4 +37,4 @@ void FaultyLocalization::update() {
     latest_->pose.position.x() += faults_.jump_m;
 }
 
-}  // namespace morphnav::mission
+}  // namespace morphnav::stack

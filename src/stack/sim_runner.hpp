@@ -12,11 +12,17 @@
 
 #include "mapping/scenario_maps.hpp"
 #include "mission/executive.hpp"
-#include "mission/sim_pose_localization.hpp"
 #include "planning/multimodal_planner.hpp"
+#include "stack/sim_pose_localization.hpp"
+#include "stack/slam_localization.hpp"
 #include "world/scenario.hpp"
 
-namespace morphnav::mission {
+namespace morphnav::stack {
+
+using mission::ExecutiveParams;
+using mission::GoalReport;
+using mission::Policy;
+using mission::Transition;
 
 /// Injected faults. Times are simulated seconds; `*_after_takeoff` count from the first
 /// take-off.
@@ -69,6 +75,8 @@ struct RunResult {
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
   std::string trajectory_csv;
+  std::optional<SlamAccuracy> slam;  ///< with Perception::kSlam
+  slam::SlamStats slam_stats;
   // Ground truth at the end (after 2 s of settling): where the safe state left the robot.
   core::Vec3 final_position = core::Vec3::Zero();
   double final_speed = 0.0;
@@ -83,8 +91,16 @@ struct RunResult {
   }
 };
 
+/// Where the executive's pose comes from.
+enum class Perception {
+  kTruth,  ///< ground truth (+ optional noise), 30 Hz
+  kSlam,   ///< the SLAM on the simulated D455 + IMU, at the camera's rate
+};
+
 struct RunOptions {
   Policy policy = Policy::kGroundFirst;
+  Perception perception = Perception::kTruth;
+  int camera_width = 0, camera_height = 0;  ///< kSlam: 0 = the profile's
   std::uint64_t seed = 1;
   FaultSpec faults;
   ExecutiveParams executive;
@@ -94,4 +110,4 @@ struct RunOptions {
 
 RunResult runSimMission(MissionWorld& world, const RunOptions& options);
 
-}  // namespace morphnav::mission
+}  // namespace morphnav::stack

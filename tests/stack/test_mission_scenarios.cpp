@@ -1,7 +1,7 @@
 // Every shipped scenario with both policies: all goals reached, no collisions, no failures.
 #include <gtest/gtest.h>
 
-#include "mission/sim_runner.hpp"
+#include "stack/sim_runner.hpp"
 
 using namespace morphnav;
 
@@ -10,11 +10,11 @@ namespace {
 class EveryScenario : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryScenario, BothPoliciesReachEveryGoalWithoutCollisions) {
-  mission::MissionWorld world(world::loadBuiltinScenario(GetParam()));
+  stack::MissionWorld world(world::loadBuiltinScenario(GetParam()));
   for (auto policy : {mission::Policy::kGroundFirst, mission::Policy::kEnergyOptimal}) {
-    mission::RunOptions opt;
+    stack::RunOptions opt;
     opt.policy = policy;
-    const auto r = mission::runSimMission(world, opt);
+    const auto r = stack::runSimMission(world, opt);
     const std::string what = GetParam() + " / " + r.policy;
     EXPECT_EQ(r.outcome, "success") << what;
     ASSERT_EQ(r.goals.size(), world.scenario().goals.size()) << what;

@@ -1,0 +1,44 @@
+#pragma once
+// The executive's pose from the SLAM on the simulated robot's own sensors: every camera frame
+// the simulator renders (at the profile's rate) and every IMU sample go into a SlamSystem, and
+// its body pose is the estimate. Ground truth is read only to score the SLAM (accuracy()), never
+// to make the estimate.
+
+#include <optional>
+#include <vector>
+
+#include "robot/localization.hpp"
+#include "sim/simulation.hpp"
+#include "slam/slam_system.hpp"
+
+namespace morphnav::stack {
+
+struct SlamAccuracy {
+  int frames = 0;       ///< frames that got a pose
+  double rmse_m = 0.0;  ///< body position error against ground truth, no alignment
+  double max_m = 0.0;
+  double mean_ms = 0.0;  ///< SLAM time per frame (front end + back end), wall
+};
+
+class SlamLocalization final : public robot::Localization {
+ public:
+  /// The SLAM's map frame starts where the simulator says the robot starts (as a real robot
+  /// starts its map at its start pose); `sim` must render frames (camera.enabled).
+  SlamLocalization(sim::Simulation& sim, const slam::CameraModel& camera,
+                   slam::SlamParams params = {});
+  void update() override;
+  std::optional<robot::PoseEstimate> latest() const override { return latest_; }
+
+  const slam::SlamSystem& slam() const { return slam_; }
+  SlamAccuracy accuracy() const;
+
+ private:
+  sim::Simulation& sim_;
+  slam::SlamSystem slam_;
+  std::optional<robot::PoseEstimate> latest_;
+  unsigned resets_ = 0;
+  std::vector<double> errors_;
+  double ms_total_ = 0.0;
+};
+
+}  // namespace morphnav::stack
