@@ -82,9 +82,27 @@ std::optional<LoopClosure> SlamSystem::Backend::addKeyframe(SlamSystem& s, std::
   }
   std::optional<LoopClosure> closure;
   if (max_entry > 0) {
-    const auto matches = database.query(bow, params.loop_candidates, max_entry);
-    for (const auto& m : matches) {
-      const auto c = static_cast<std::size_t>(entry_keyframe[static_cast<std::size_t>(m.entry)]);
+    std::vector<std::size_t> candidates;
+    for (const auto& m : database.query(bow, params.loop_candidates, max_entry))
+      candidates.push_back(
+          static_cast<std::size_t>(entry_keyframe[static_cast<std::size_t>(m.entry)]));
+    // Proximity candidates (as RTAB-Map's proximity detection): old keyframes whose estimated
+    // pose is near this one's, nearest first. Drift is centimetres, and on a repetitive floor the
+    // bag of words alone may not rank the revisited place first.
+    std::vector<std::pair<double, std::size_t>> near;
+    for (int e = 0; e < max_entry; ++e) {
+      const auto c = static_cast<std::size_t>(entry_keyframe[static_cast<std::size_t>(e)]);
+      const core::Pose3 rel = kfs[c].pose.inverse() * kf.pose;
+      const double angle =
+          2.0 * std::atan2(rel.orientation.vec().norm(), std::abs(rel.orientation.w()));
+      const double d = rel.position.norm();
+      if (d < params.loop_proximity_m && angle < params.loop_proximity_rad) near.emplace_back(d, c);
+    }
+    std::sort(near.begin(), near.end());
+    for (std::size_t i = 0; i < near.size() && i < 3; ++i)
+      if (std::find(candidates.begin(), candidates.end(), near[i].second) == candidates.end())
+        candidates.push_back(near[i].second);
+    for (const std::size_t c : candidates) {
       const bool in_local_map = (c < votes.size() && votes[c] > 0) ||
                                 std::find(s.loop_neighbours_.begin(), s.loop_neighbours_.end(),
                                           static_cast<int>(c)) != s.loop_neighbours_.end();

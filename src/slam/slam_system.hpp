@@ -63,7 +63,11 @@ struct SlamParams {
   bool loop_closure = true;
   int vocabulary_keyframes = 8;  ///< the vocabulary is trained once this many keyframes exist
   double loop_min_age_s = 20.0;  ///< a loop candidate is at least this much older
-  int loop_candidates = 3;
+  int loop_candidates = 3;       ///< best database matches verified per keyframe
+  /// Also verified: the (up to 3) nearest old keyframes within this distance and view angle
+  /// of the new keyframe's estimated pose.
+  double loop_proximity_m = 1.0;
+  double loop_proximity_rad = 0.5;
   int loop_min_inliers = 40;
   int relocalization_min_inliers = 30;
   double pnp_reprojection_px = 3.0;
