@@ -85,7 +85,7 @@ std::vector<MapPointView> SlamSystem::localMap() const {
 std::optional<RefineResult> SlamSystem::trackGuided(const FrameFeatures& f, const cv::Mat& gray,
                                                     const cv::Mat& depth,
                                                     const core::Pose3& predicted,
-                                                    std::vector<int>* votes) {
+                                                    std::vector<int>* votes, double radius_px) {
   const auto pts = localMap();
   struct Source {
     int keyframe, feature;
@@ -143,8 +143,11 @@ std::optional<RefineResult> SlamSystem::trackGuided(const FrameFeatures& f, cons
   for (const auto& p : pts)
     if (!used.count({p.keyframe, p.feature})) rest.push_back(p);
   const FeatureGrid grid(f, camera_.intrinsics.width, camera_.intrinsics.height);
-  auto matches = matchByProjection(rest, f, grid, predicted, camera_, params_.match);
-  if (static_cast<int>(matches.size() + corr.size()) < 2 * params_.min_inliers) {
+  MatchParams mp = params_.match;
+  mp.radius_px = radius_px;
+  auto matches = matchByProjection(rest, f, grid, predicted, camera_, mp);
+  if (static_cast<int>(matches.size() + corr.size()) < 2 * params_.min_inliers &&
+      params_.wide_radius_px > radius_px) {
     MatchParams wide = params_.match;
     wide.radius_px = params_.wide_radius_px;
     matches = matchByProjection(rest, f, grid, predicted, camera_, wide);
@@ -249,8 +252,7 @@ FrameResult SlamSystem::lostFrame(FrameResult& out, std::chrono::steady_clock::t
   flow_tracks_.clear();
   prev_pyramid_.clear();
   if (!lost_) ++stats_.tracking_losses;
-  lost_ = true;
-  velocity_.setZero();
+  lost_ = true;  // velocity_ is kept: the relocalization prior extrapolates the last motion
   out.status = TrackingStatus::kLost;
   out.frontend_ms = msSince(t0);
   stats_.frontend_ms_total += out.frontend_ms;
@@ -282,14 +284,22 @@ FrameResult SlamSystem::track(const RgbdInput& frame) {
       init.covariance = Matrix6d::Identity() * 1e-8;
       r = init;
     } else if (!lost_) {
-      r = trackGuided(f, frame.gray, frame.depth, *predictPose(frame.stamp_s), &votes);
+      r = trackGuided(f, frame.gray, frame.depth, *predictPose(frame.stamp_s), &votes,
+                      params_.match.radius_px);
       if (!r) {
         flow_tracks_.clear();  // they and the stored pyramid belong to an older frame now
         prev_pyramid_.clear();
         r = relocalize(f, frame.stamp_s);
       }
     } else {
-      r = relocalize(f, frame.stamp_s);
+      // Shortly after a loss the robot is still near its last pose: the gyro's rotation and a
+      // wide guided search find it (the exhaustive match struggles on repetitive texture).
+      if (ever_tracked_ && frame.stamp_s - last_stamp_ < params_.relocalization_prior_s) {
+        r = trackGuided(f, frame.gray, frame.depth, *predictPose(frame.stamp_s), &votes,
+                        params_.relocalization_radius_px);
+        if (r && r->inliers < params_.relocalization_min_inliers) r.reset();
+      }
+      if (!r) r = relocalize(f, frame.stamp_s);
       relocalized = r.has_value();
     }
   }

@@ -70,6 +70,10 @@ struct SlamParams {
   double loop_proximity_rad = 0.5;
   int loop_min_inliers = 40;
   int relocalization_min_inliers = 30;
+  /// Within this long after the last tracked frame, relocalization first searches around the
+  /// last pose rotated by the gyro, within this radius.
+  double relocalization_prior_s = 5.0;
+  double relocalization_radius_px = 80.0;
   double pnp_reprojection_px = 3.0;
   int pnp_iterations = 200;
 
@@ -155,7 +159,7 @@ class SlamSystem {
   std::vector<MapPointView> localMap() const;
   std::optional<RefineResult> trackGuided(const FrameFeatures& f, const cv::Mat& gray,
                                           const cv::Mat& depth, const core::Pose3& predicted,
-                                          std::vector<int>* keyframe_votes);
+                                          std::vector<int>* keyframe_votes, double radius_px);
   std::optional<RefineResult> relocalize(const FrameFeatures& f, double stamp_s);
   /// PnP RANSAC of `f` against keyframe `kf` + refinement against its landmarks.
   std::optional<RefineResult> poseFromKeyframe(const FrameFeatures& f, std::size_t kf,
