@@ -3,9 +3,9 @@
 // cannot take every feature and the pose stays well conditioned), ORB (rotated BRIEF, at angle 0)
 // descriptors on them, and the depth of each corner back-projected to the optical frame.
 //
-// Cost at 640x480 (this machine, one core): FAST ~1 ms, ORB descriptors for ~700 corners
-// ~1.5 ms; a single pyramid level, because the tracker matches between nearby views and the
-// loop closer between revisits of about the same viewpoint.
+// A single pyramid level: the tracker matches between nearby views and the loop closer between
+// revisits of about the same viewpoint. (Per-stage costs were not measured separately; the
+// whole front end's are in README.md.)
 
 #include <cstdint>
 #include <vector>

@@ -1,7 +1,7 @@
 #pragma once
 // Descriptor matching for the front end: guided by projection (map points projected with the
-// predicted pose, compared only with the corners near where they land: the common case, ~1 ms
-// for a 4000-point local map) and exhaustive with a ratio test (relocalization, loop
+// predicted pose, compared only with the corners near where they land: the common case) and
+// exhaustive with a ratio test (relocalization, loop
 // verification, where there is no pose to guide it).
 
 #include <cstdint>

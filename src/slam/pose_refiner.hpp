@@ -4,9 +4,8 @@
 // noise model. Outliers are classified by a chi-square test between rounds and left out of the
 // next one (as ORB-SLAM's motion-only bundle adjustment does).
 //
-// Written by hand rather than with Ceres: a 6-DoF problem with a few hundred residuals solved
-// at frame rate, where Ceres' problem set-up alone costs more than the solve (~0.3 ms for
-// 4 rounds x 6 iterations x 500 points here).
+// Written by hand rather than with Ceres: a 6-DoF problem with a few hundred residuals, solved
+// every frame, needs no problem set-up, autodiff or allocation per residual.
 
 #include <vector>
 

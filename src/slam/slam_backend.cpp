@@ -21,11 +21,7 @@ constexpr int kCovisibleVotes = 30;  ///< shared landmarks for a covisibility ed
 
 }  // namespace
 
-std::vector<std::size_t> SlamSystem::Backend::placeCandidates(const SlamSystem& s,
-                                                              const FrameFeatures& f,
-                                                              double stamp_s) const {
-  (void)s;
-  (void)stamp_s;
+std::vector<std::size_t> SlamSystem::Backend::placeCandidates(const FrameFeatures& f) const {
   std::vector<std::size_t> out;
   if (!vocabulary || database.size() == 0 || f.descriptors.empty()) return out;
   const BowVector v = vocabulary->transform(f.descriptors);

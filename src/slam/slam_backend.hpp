@@ -21,8 +21,7 @@ struct SlamSystem::Backend {
   explicit Backend(const SlamParams& params) : params(params) {}
 
   /// Keyframes that look like `f` (best first); empty until the vocabulary exists.
-  std::vector<std::size_t> placeCandidates(const SlamSystem& s, const FrameFeatures& f,
-                                           double stamp_s) const;
+  std::vector<std::size_t> placeCandidates(const FrameFeatures& f) const;
   /// Adds keyframe `k` (already in s.keyframes_) to the graph and the database, looks for a
   /// loop; on a verified loop optimises the graph, writes the corrected poses back.
   std::optional<LoopClosure> addKeyframe(SlamSystem& s, std::size_t k,

@@ -226,8 +226,8 @@ std::optional<RefineResult> SlamSystem::poseFromKeyframe(const FrameFeatures& f,
   return r;
 }
 
-std::optional<RefineResult> SlamSystem::relocalize(const FrameFeatures& f, double stamp_s) {
-  std::vector<std::size_t> candidates = backend_->placeCandidates(*this, f, stamp_s);
+std::optional<RefineResult> SlamSystem::relocalize(const FrameFeatures& f) {
+  std::vector<std::size_t> candidates = backend_->placeCandidates(f);
   // The newest keyframes too: most losses are brief, and the robot has not moved far.
   for (std::size_t i = keyframes_.size(); i > 0 && i + 3 > keyframes_.size(); --i)
     if (std::find(candidates.begin(), candidates.end(), i - 1) == candidates.end())
@@ -289,7 +289,7 @@ FrameResult SlamSystem::track(const RgbdInput& frame) {
       if (!r) {
         flow_tracks_.clear();  // they and the stored pyramid belong to an older frame now
         prev_pyramid_.clear();
-        r = relocalize(f, frame.stamp_s);
+        r = relocalize(f);
       }
     } else {
       // Shortly after a loss the robot is still near its last pose: the gyro's rotation and a
@@ -299,7 +299,7 @@ FrameResult SlamSystem::track(const RgbdInput& frame) {
                         params_.relocalization_radius_px);
         if (r && r->inliers < params_.relocalization_min_inliers) r.reset();
       }
-      if (!r) r = relocalize(f, frame.stamp_s);
+      if (!r) r = relocalize(f);
       relocalized = r.has_value();
     }
   }

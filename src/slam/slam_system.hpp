@@ -160,7 +160,7 @@ class SlamSystem {
   std::optional<RefineResult> trackGuided(const FrameFeatures& f, const cv::Mat& gray,
                                           const cv::Mat& depth, const core::Pose3& predicted,
                                           std::vector<int>* keyframe_votes, double radius_px);
-  std::optional<RefineResult> relocalize(const FrameFeatures& f, double stamp_s);
+  std::optional<RefineResult> relocalize(const FrameFeatures& f);
   /// PnP RANSAC of `f` against keyframe `kf` + refinement against its landmarks.
   std::optional<RefineResult> poseFromKeyframe(const FrameFeatures& f, std::size_t kf,
                                                int min_inliers) const;

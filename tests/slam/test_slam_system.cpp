@@ -1,6 +1,8 @@
 // The SLAM on sequences rendered by the simulator's camera: accuracy against the renderer's
 // ground truth, losses on blank views and relocalization, loop closure on a revisit.
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "slam/slam_system.hpp"
@@ -136,9 +138,23 @@ TEST(SlamSystem, RevisitIsALoopClosureThatLowersTheError) {
             << " m, after the pose graph " << final_ate << " m\n";
   EXPECT_LT(final_ate, online);
   EXPECT_LT(final_ate, 0.02);
-  // Keyframe clouds are in the map frame: their points lie on the world's surfaces.
-  const auto cloud = slam.keyframeCloudInMap(slam.keyframes().size() / 2);
+  // Keyframe clouds are in the map frame at the corrected pose: on average a point lands within
+  // 6 cm of where the keyframe's true camera pose puts it. Measured 5.1 cm: at 320x240 this
+  // keyframe's orientation is 0.012 rad off, and at 2-4 m range that dominates.
+  const std::size_t kfi = slam.keyframes().size() / 2;
+  const auto& kf = slam.keyframes()[kfi];
+  const auto cloud = slam.keyframeCloudInMap(kfi);
   ASSERT_FALSE(cloud.empty());
+  ASSERT_EQ(cloud.size(), kf.cloud.size());
+  const auto truth_kf = std::find_if(seq.begin(), seq.end(), [&](const auto& f) {
+    return std::abs(f.input.stamp_s - kf.stamp_s) < 1e-9;
+  });
+  ASSERT_NE(truth_kf, seq.end());
+  double sum = 0.0;
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    sum += (cloud[i].cast<double>() - truth_kf->camera_truth.transform(kf.cloud[i].cast<double>()))
+               .norm();
+  EXPECT_LT(sum / static_cast<double>(cloud.size()), 0.06);
 }
 
 TEST(SlamSystem, RejectsImagesOfTheWrongSizeAndLosesFramesWithoutDepth) {
