@@ -1,6 +1,6 @@
-// `morphnav sim SCENARIO [--policy ground-first|energy-optimal] [--perception truth|slam] [--seed
-// N] [--out DIR] [--json]
-// [--faults SPEC]`: one simulated mission through the real MAVLink and MCU drivers.
+// `morphnav sim SCENARIO [--policy ground-first|energy-optimal] [--perception truth|slam]
+// [--map given|online] [--seed N] [--out DIR] [--json] [--faults SPEC]`: one simulated mission
+// through the real MAVLink and MCU drivers.
 
 #include <iostream>
 
@@ -19,6 +19,7 @@ struct SimArgs {
   std::string out;
   std::string faults;
   std::string perception = "truth";
+  std::string map = "given";
   int camera_width = 0, camera_height = 0;
   bool json = false;
 };
@@ -58,6 +59,21 @@ void printRunTable(const stack::RunResult& r, std::ostream& os) {
        << fmt(r.slam->rmse_m, 3) << " m, max " << fmt(r.slam->max_m, 3) << " m; "
        << fmt(r.slam->mean_ms, 1) << " ms/frame\n";
   }
+  if (r.online_map) {
+    const auto& m = *r.online_map;
+    os << "map online: " << m.stats.frames_inserted << " frames inserted, " << m.stats.layer_updates
+       << " layer updates, " << m.roadmap_repairs << " roadmap repairs; " << m.lethal_cells_seen
+       << "/" << m.lethal_cells_truth << " true obstacle cells seen, " << m.lethal_cells_false
+       << " false\n";
+  }
+  if (r.stages.camera_frames > 0) {
+    const auto& st = r.stages;
+    const double n = st.camera_frames;
+    os << "onboard CPU ms/frame (" << st.camera_frames << " frames): slam "
+       << fmt(st.slam_ms / n, 1) << ", map insert " << fmt(st.map_insert_ms / n, 1)
+       << ", map layers " << fmt(st.map_layers_ms / n, 1) << ", roadmap "
+       << fmt(st.roadmap_ms / n, 1) << ", executive " << fmt(st.executive_ms / n, 1) << "\n";
+  }
 }
 
 void registerSimCommand(CLI::App& app, int& exit_code) {
@@ -72,8 +88,11 @@ void registerSimCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--perception", args->perception,
                   "truth (ground-truth pose) | slam (SLAM on the simulated camera + IMU)")
       ->capture_default_str();
-  cmd->add_option("--camera-width", args->camera_width, "with slam: image width (profile's)");
-  cmd->add_option("--camera-height", args->camera_height, "with slam: image height (profile's)");
+  cmd->add_option("--map", args->map,
+                  "given (the scenario's geometry) | online (built from the camera, from empty)")
+      ->capture_default_str();
+  cmd->add_option("--camera-width", args->camera_width, "image width (profile's)");
+  cmd->add_option("--camera-height", args->camera_height, "image height (profile's)");
   cmd->add_flag("--json", args->json, "print summary.json on stdout");
   cmd->callback([args, &exit_code] {
     exit_code = runGuarded([&] {
@@ -86,6 +105,11 @@ void registerSimCommand(CLI::App& app, int& exit_code) {
         opt.perception = stack::Perception::kSlam;
       } else if (args->perception != "truth") {
         throw InputError("--perception: expected truth or slam, got '" + args->perception + "'");
+      }
+      if (args->map == "online") {
+        opt.map = stack::MapSource::kOnline;
+      } else if (args->map != "given") {
+        throw InputError("--map: expected given or online, got '" + args->map + "'");
       }
       opt.camera_width = args->camera_width;
       opt.camera_height = args->camera_height;

@@ -63,6 +63,7 @@ CostmapBuilder::CostmapBuilder(const core::Aabb& area, double ground_height,
   z_max_ = area.max.z() + res;
   raw_.assign(costmap_.cellCount(), kRawUnknown);
   lethal_.assign(costmap_.cellCount(), 0);
+  suspect_.assign(costmap_.cellCount(), 0);
   distance_.assign(costmap_.cellCount(), edt::kInf);
 }
 
@@ -184,20 +185,24 @@ int CostmapBuilder::padCells() const {
   const double reach = std::isfinite(params_.distance_max)
                            ? std::max(params_.inflation_radius, params_.distance_max)
                            : params_.inflation_radius;
-  return static_cast<int>(std::ceil(reach / costmap_.resolution())) + 1;
+  return static_cast<int>(std::ceil(reach / costmap_.resolution())) + 1 + extensionCells();
 }
 
-void CostmapBuilder::inflate(const Window& write) {
-  if (write.x0 > write.x1 || write.y0 > write.y1) return;
-  const double res = costmap_.resolution();
-  const int pad = padCells();
-  const Window src = clampWindow(write.x0 - pad, write.y0 - pad, write.x1 + pad, write.y1 + pad);
-  const int wx = src.x1 - src.x0 + 1, wy = src.y1 - src.y0 + 1;
+int CostmapBuilder::extensionCells() const {
+  if (!(params_.unknown_obstacle_extension > 0.0)) return 0;
+  return static_cast<int>(std::ceil(params_.unknown_obstacle_extension / costmap_.resolution())) +
+         1;
+}
+
+// Squared distance (in cells) of every cell of `w` to the nearest cell of `w` with seed(idx).
+template <typename Seed>
+static std::vector<float> squaredDistances(const Costmap2D& cm, int x0, int y0, int x1, int y1,
+                                           Seed seed) {
+  const int wx = x1 - x0 + 1, wy = y1 - y0 + 1;
   std::vector<float> d2(static_cast<std::size_t>(wx) * wy);
   for (int j = 0; j < wy; ++j) {
     for (int i = 0; i < wx; ++i) {
-      d2[std::size_t(j) * wx + i] =
-          lethal_[costmap_.index(src.x0 + i, src.y0 + j)] ? 0.0f : edt::kInf;
+      d2[std::size_t(j) * wx + i] = seed(cm.index(x0 + i, y0 + j)) ? 0.0f : edt::kInf;
     }
   }
   edt::Scratch scratch(static_cast<std::size_t>(std::max(wx, wy)));
@@ -205,6 +210,36 @@ void CostmapBuilder::inflate(const Window& write) {
     edt::pass1d(d2.data() + std::size_t(j) * wx, wx, 1, scratch);
   for (int i = 0; i < wx; ++i)
     edt::pass1d(d2.data() + i, wy, wx, scratch);
+  return d2;
+}
+
+void CostmapBuilder::inflate(const Window& write) {
+  if (write.x0 > write.x1 || write.y0 > write.y1) return;
+  const double res = costmap_.resolution();
+  const int pad = padCells();
+  const Window src = clampWindow(write.x0 - pad, write.y0 - pad, write.x1 + pad, write.y1 + pad);
+  const int wx = src.x1 - src.x0 + 1;
+  // Unknown cells near a known obstacle count as obstacle (the wall may go on where it has not
+  // been seen): found from the distances to known obstacles over a window one extension wider.
+  const int ext = extensionCells();
+  if (ext > 0) {
+    const Window e = clampWindow(src.x0 - ext, src.y0 - ext, src.x1 + ext, src.y1 + ext);
+    const int ex = e.x1 - e.x0 + 1;
+    const auto d2 = squaredDistances(costmap_, e.x0, e.y0, e.x1, e.y1,
+                                     [&](std::size_t k) { return lethal_[k] == 1; });
+    const float lim = float(params_.unknown_obstacle_extension / res);
+    for (int j = src.y0; j <= src.y1; ++j) {
+      for (int i = src.x0; i <= src.x1; ++i) {
+        const std::size_t idx = costmap_.index(i, j);
+        const float v = d2[std::size_t(j - e.y0) * ex + (i - e.x0)];
+        suspect_[idx] = raw_[idx] == kRawUnknown && lethal_[idx] == 0 && v != edt::kInf &&
+                        std::sqrt(v) <= lim + 1e-4f;
+      }
+    }
+  }
+  const auto d2 = squaredDistances(costmap_, src.x0, src.y0, src.x1, src.y1, [&](std::size_t k) {
+    return lethal_[k] == 1 || (ext > 0 && suspect_[k]);
+  });
   for (int j = write.y0; j <= write.y1; ++j) {
     for (int i = write.x0; i <= write.x1; ++i) {
       const float v = d2[std::size_t(j - src.y0) * wx + (i - src.x0)];
@@ -212,7 +247,7 @@ void CostmapBuilder::inflate(const Window& write) {
       const std::size_t idx = costmap_.index(i, j);
       distance_[idx] = float(std::min(d, params_.distance_max));
       std::uint8_t c = inflationCost(d, params_);
-      if (raw_[idx] == kRawUnknown)
+      if (raw_[idx] == kRawUnknown && d > 0.0)
         c = unknownDrivable() ? std::max(c, params_.unknown_cost) : kNoInformation;
       costmap_.data()[idx] = c;
     }

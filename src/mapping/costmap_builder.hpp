@@ -38,6 +38,11 @@ struct CostmapParams {
   /// elevation, so the step rule and the drivable surfaces apply to it; inflation may raise it).
   /// 253 and 254 are rejected.
   std::uint8_t unknown_cost = kNoInformation;
+  /// Unknown cells within this distance (m) of a known obstacle cell are obstacle cells too:
+  /// a wall seen end-on or from one side may go on where the camera has not looked (behind a
+  /// corner, below its minimum range), and a robot turning round it would sweep into it. 0: off
+  /// (the given map has no unknown). The extension does not chain: only known cells seed it.
+  double unknown_obstacle_extension = 0.0;
   /// obstacleDistance() saturates here, m. Infinite: exact everywhere after build(), while
   /// update() keeps it exact only within the inflation radius of the change; finite: update()
   /// re-inflates far enough that it equals build() everywhere (the live map's setting).
@@ -82,7 +87,8 @@ class CostmapBuilder {
   void project(const OccupancyMap& map, const Window& w);
   void applySteps(const Window& w);
   void inflate(const Window& write);
-  int padCells() const;  // cells the inflation (and the distance cap) reach
+  int padCells() const;  // cells the inflation (and the distance cap, the extension) reach
+  int extensionCells() const;
   bool unknownDrivable() const { return params_.unknown_cost < kInscribedInflatedObstacle; }
 
   CostmapParams params_;
@@ -91,6 +97,7 @@ class CostmapBuilder {
   Costmap2D costmap_;
   std::vector<std::uint8_t> raw_;  // per cell: 0 free, 1 lethal, 2 unknown (before steps)
   std::vector<std::uint8_t> lethal_;
+  std::vector<std::uint8_t> suspect_;  // unknown, within unknown_obstacle_extension of lethal_
   std::vector<float> distance_;
 };
 

@@ -36,6 +36,9 @@ void validate(const LiveMapParams& p) {
     fail("unknown_cost must be 0..252 (drivable at that cost) or 255 (unknown), got " +
          std::to_string(int(p.unknown_cost)));
   }
+  if (!(p.unknown_obstacle_extension >= 0.0) || !std::isfinite(p.unknown_obstacle_extension)) {
+    fail("unknown_obstacle_extension must be finite and >= 0 (m)");
+  }
   if (!(p.distance_max > 0.0) || !std::isfinite(p.distance_max)) {
     fail("distance_max must be finite and > 0 (m)");
   }
@@ -47,6 +50,7 @@ void validate(const LiveMapParams& p) {
 
 CostmapParams withPolicy(CostmapParams c, const LiveMapParams& p) {
   c.unknown_cost = p.unknown_cost;
+  c.unknown_obstacle_extension = p.unknown_obstacle_extension;
   // A finite cap keeps obstacleDistance() of incremental updates equal to a full build.
   c.distance_max = std::max(c.inflation_radius, p.distance_max);
   return c;
@@ -104,7 +108,9 @@ LiveMap::LiveMap(const LiveMapParams& params)
     : params_((validate(params), params)),
       maps_{OccupancyMap(params.costmap.resolution),
             CostmapBuilder(params.bounds, params.ground_height, withPolicy(params.costmap, params)),
-            std::nullopt, std::nullopt, 0} {
+            std::nullopt, std::nullopt, 0},
+      pending_occ_(emptyBox()),
+      pending_any_(emptyBox()) {
   rebuildAll();
 }
 
@@ -131,8 +137,9 @@ void LiveMap::notify(const core::Aabb& region) {
   if (callback_) callback_(region);
 }
 
-LiveMapUpdate LiveMap::insertDepthFrame(const std::vector<Eigen::Vector3f>& points_in_camera,
-                                        const core::Pose3& camera_in_map, double max_range_m) {
+LiveMapUpdate LiveMap::integrateDepthFrame(const std::vector<Eigen::Vector3f>& points_in_camera,
+                                           const core::Pose3& camera_in_map,
+                                           double max_range_m) {
   checkRange(max_range_m);
   const octomap::Pointcloud cloud =
       toMapCloud(points_in_camera, camera_in_map, params_.endpoint_push);
@@ -179,14 +186,38 @@ LiveMapUpdate LiveMap::insertDepthFrame(const std::vector<Eigen::Vector3f>& poin
   for (const auto& key : occupied_cells)
     apply(key, true);
   if (out.voxels_changed == 0) return out;
-  updateLayers(occ_box, any_box);
-  out.changed = true;
+  pending_any_.min = pending_any_.min.cwiseMin(any_box.min);
+  pending_any_.max = pending_any_.max.cwiseMax(any_box.max);
+  if (!isEmpty(occ_box)) {
+    pending_occ_.min = pending_occ_.min.cwiseMin(occ_box.min);
+    pending_occ_.max = pending_occ_.max.cwiseMax(occ_box.max);
+  }
   out.region = any_box;
-  notify(any_box);
   return out;
 }
 
-LiveMapUpdate LiveMap::insertDepthImage(const DepthFrame& frame, int stride, double max_range_m) {
+bool LiveMap::hasPendingChanges() const {
+  return !isEmpty(pending_any_);
+}
+
+bool LiveMap::flushLayers() {
+  if (!hasPendingChanges()) return false;
+  const core::Aabb occ = pending_occ_, any = pending_any_;
+  pending_occ_ = pending_any_ = emptyBox();
+  updateLayers(occ, any);
+  notify(any);
+  return true;
+}
+
+LiveMapUpdate LiveMap::insertDepthFrame(const std::vector<Eigen::Vector3f>& points_in_camera,
+                                        const core::Pose3& camera_in_map, double max_range_m) {
+  LiveMapUpdate out = integrateDepthFrame(points_in_camera, camera_in_map, max_range_m);
+  out.changed = flushLayers();
+  if (out.changed) out.region = last_region_;
+  return out;
+}
+
+std::vector<Eigen::Vector3f> LiveMap::depthImagePoints(const DepthFrame& frame, int stride) {
   const CameraIntrinsics& k = frame.intrinsics;
   if (stride < 1) throw std::invalid_argument("LiveMap: stride must be >= 1");
   if (k.width <= 0 || k.height <= 0 || !(k.fx > 0.0) || !(k.fy > 0.0) ||
@@ -202,7 +233,16 @@ LiveMapUpdate LiveMap::insertDepthImage(const DepthFrame& frame, int stride, dou
       pts.emplace_back(float((u - k.cx) / k.fx) * z, float((v - k.cy) / k.fy) * z, z);
     }
   }
-  return insertDepthFrame(pts, frame.camera_pose, max_range_m);
+  return pts;
+}
+
+LiveMapUpdate LiveMap::insertDepthImage(const DepthFrame& frame, int stride, double max_range_m) {
+  return insertDepthFrame(depthImagePoints(frame, stride), frame.camera_pose, max_range_m);
+}
+
+LiveMapUpdate LiveMap::integrateDepthImage(const DepthFrame& frame, int stride,
+                                           double max_range_m) {
+  return integrateDepthFrame(depthImagePoints(frame, stride), frame.camera_pose, max_range_m);
 }
 
 void LiveMap::updateLayers(const core::Aabb& occ_box, const core::Aabb& any_box) {
@@ -255,6 +295,7 @@ void LiveMap::reanchor(
   }
   maps_.occupancy = std::move(fresh);
   last_max_range_ = max_range_m;
+  pending_occ_ = pending_any_ = emptyBox();
   rebuildAll();
   notify(params_.bounds);
 }

@@ -30,6 +30,11 @@ struct LiveMapParams {
   CostmapParams costmap;       ///< resolution = OctoMap voxel = costmap cell
   /// Ground-planning cost of unknown cells: 0..252 drivable at that cost, 255 unknown.
   std::uint8_t unknown_cost = 128;
+  /// Ground: unknown cells this close (m) to a known obstacle cell are obstacles too
+  /// (CostmapParams::unknown_obstacle_extension): the unseen continuation of a wall. 0.3 m keeps
+  /// the footprint of a robot turning round a wall end off the part behind the corner that its
+  /// forward camera cannot see (closer than the D455's 0.4 m minimum range, or out of view).
+  double unknown_obstacle_extension = 0.3;
   bool unknown_blocks_flight = true;  ///< distance field: unknown voxels count as occupied
   /// Truncation of the distance field, m: an update recomputes the voxels within it of the
   /// change (from sources within twice it). Covers the UAS sphere (0.52 m for the M4) plus
@@ -74,6 +79,22 @@ class LiveMap {
   /// pixels with depth 0 / non-finite carry no return and are skipped.
   LiveMapUpdate insertDepthImage(const DepthFrame& frame, int stride, double max_range_m);
 
+  /// insertDepthFrame / insertDepthImage without the layer update: only the OctoMap changes,
+  /// and the changed box is remembered until flushLayers(). This is how a sensor rate above the
+  /// layers' update rate is served (Nav2's costmap update_frequency): the OctoMap insertion is
+  /// proportional to the rays, the layer update to the changed box, and one flush over the
+  /// union of several frames' boxes costs about what one frame's update does.
+  LiveMapUpdate integrateDepthFrame(const std::vector<Eigen::Vector3f>& points_in_camera,
+                                    const core::Pose3& camera_in_map, double max_range_m);
+  LiveMapUpdate integrateDepthImage(const DepthFrame& frame, int stride, double max_range_m);
+  /// Brings every layer up to date with what was integrated since the last flush, then
+  /// increments the revision and calls the change callback once. False (and nothing is
+  /// touched) when no voxel changed class.
+  bool flushLayers();
+  bool hasPendingChanges() const;
+  /// Box of the voxels changed by integrations since the last flush (empty box when none).
+  const core::Aabb& pendingRegion() const { return pending_any_; }
+
   /// Rebuilds everything from scratch from keyframe clouds (points in the camera frame, as for
   /// insertDepthFrame) at corrected poses: after a loop closure. One revision step.
   void reanchor(const std::vector<std::pair<core::Pose3, std::vector<Eigen::Vector3f>>>& keyframes,
@@ -93,8 +114,7 @@ class LiveMap {
   }
 
  private:
-  LiveMapUpdate insertMapPoints(const std::vector<Eigen::Vector3f>& points_in_map,
-                                const core::Vec3& origin, double max_range_m);
+  static std::vector<Eigen::Vector3f> depthImagePoints(const DepthFrame& frame, int stride);
   void rebuildAll();
   void updateLayers(const core::Aabb& occupancy_changed, const core::Aabb& any_changed);
   void extractSurfaces();
@@ -104,6 +124,7 @@ class LiveMap {
   ScenarioMaps maps_;
   std::uint64_t revision_ = 0;
   core::Aabb last_region_;
+  core::Aabb pending_occ_, pending_any_;  ///< changed since the last flush (empty: min > max)
   double last_max_range_ = 6.0;
   std::function<void(const core::Aabb&)> callback_;
 };

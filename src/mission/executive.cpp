@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "core/logging.hpp"
 
@@ -22,7 +23,10 @@ Executive::Executive(ExecutiveContext ctx, Policy policy, ExecutiveParams params
     : ctx_(ctx),
       policy_(policy),
       params_(params),
-      profile_(ctx.scenario->robot),
+      profile_((ctx.profile && ctx.maps && ctx.clock && ctx.fc && ctx.base && ctx.localization)
+                   ? *ctx.profile
+                   : throw std::invalid_argument(
+                         "Executive: clock, fc, base, localization, profile and maps are required")),
       energy_(profile_),
       predictor_(energy_, params_) {
   const auto& map = ctx_.maps->costmap.costmap();
@@ -411,6 +415,7 @@ void Executive::goalReached() {
   GoalReport& r = reports_[goal_index_];
   r.reached = true;
   ++goal_index_;
+  goal_replans_ = 0;
   if (goal_index_ >= goal_list_.size()) {
     outcome_ = "success";
     transition(State::kDone, "goal '" + r.name + "' reached; all goals reached");

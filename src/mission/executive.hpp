@@ -7,7 +7,7 @@
 //
 // The owner pumps the three interfaces (update()) and calls tick() every params.tick_s.
 //
-//   Executive exec({&clock, &fc, &base, &loc, &scenario, &maps, &mm}, Policy::kGroundFirst);
+//   Executive exec({&clock, &fc, &base, &loc, &profile, &maps, &mm}, Policy::kGroundFirst);
 //   exec.start(scenario.goals);
 //   while (!exec.finished()) { step the world and drivers; if (due) exec.tick(); }
 
@@ -37,7 +37,9 @@ struct ExecutiveContext {
   robot::FlightController* fc = nullptr;
   robot::BaseController* base = nullptr;
   robot::Localization* localization = nullptr;
-  const world::Scenario* scenario = nullptr;
+  const robot::RobotProfile* profile = nullptr;
+  /// What the robot knows of the world: a given map or the live one (mapping::LiveMap), which
+  /// the owner updates in place between ticks and then calls notifyMapChanged().
   const mapping::ScenarioMaps* maps = nullptr;
   const planning::MultiModalPlanner* multimodal = nullptr;  ///< required for energy-optimal
 };
@@ -139,6 +141,7 @@ class Executive {
   std::vector<Leg> legs_;
   std::size_t leg_index_ = 0;
   int morphs_ = 0;
+  int goal_replans_ = 0;  ///< re-plans of the current goal (blocked path, map change)
 
   // Localization bookkeeping.
   std::optional<robot::PoseEstimate> pose_;

@@ -83,7 +83,13 @@ void Executive::tickDriving() {
   map_changed_ = false;
   if (reason != planning::ReplanReason::kNone && !replanGround(reason)) {
     stopWheels();
-    failGoal("no_path", "ground path blocked and no alternative");
+    if (goal_replans_ >= params_.max_goal_replans) {
+      failGoal("no_path", "ground path blocked and no alternative, " +
+                              std::to_string(goal_replans_) + " re-plans of this goal");
+      return;
+    }
+    ++goal_replans_;
+    transition(State::kPlanning, "ground path blocked, no ground alternative: re-planning the goal");
     return;
   }
   const auto& odo = ctx_.base->status().odometry;

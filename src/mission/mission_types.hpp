@@ -81,6 +81,10 @@ struct ExecutiveParams {
   double motion_timeout_factor = 3.0;     ///< driving / flying: this x the expected time
   double motion_timeout_margin_s = 30.0;  ///< ... plus this
   double stop_speed_mps = 0.02;           ///< "stopped" for morphing
+  /// A goal is planned again from where the robot is when its ground path is blocked with no
+  /// ground alternative (on a live map: the robot has seen the wall): the policy then decides
+  /// (ground-first flies). After this many re-plans of one goal it fails with no_path.
+  int max_goal_replans = 20;
 };
 
 }  // namespace morphnav::mission

@@ -1,5 +1,6 @@
 #include "stack/run_summary.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <stdexcept>
 
@@ -60,6 +61,52 @@ nlohmann::json summaryJson(const RunResult& r) {
                    {"error_max_m", r.slam->max_m},
                    {"ms_per_frame", r.slam->mean_ms}};
   }
+  doc["map"] = r.online_map ? "online" : "given";
+  if (r.online_map) {
+    const auto& m = *r.online_map;
+    doc["map_stats"] = {{"frames_seen", m.stats.frames_seen},
+                        {"frames_inserted", m.stats.frames_inserted},
+                        {"rays", m.stats.rays},
+                        {"voxels_changed", m.stats.voxels_changed},
+                        {"layer_updates", m.stats.layer_updates},
+                        {"roadmap_repairs", m.roadmap_repairs},
+                        {"occupied_voxels", m.occupied_voxels},
+                        {"free_voxels", m.free_voxels},
+                        {"lethal_cells_truth", m.lethal_cells_truth},
+                        {"lethal_cells_seen", m.lethal_cells_seen},
+                        {"lethal_cells_false", m.lethal_cells_false}};
+  }
+  // Re-plans with their causes, from the executive's log.
+  nlohmann::json replans = nlohmann::json::array();
+  for (const auto& t : r.transitions) {
+    const bool ground = t.reason.rfind("re-planned: ", 0) == 0;
+    const bool goal = t.to == mission::State::kPlanning && t.from != mission::State::kIdle &&
+                      t.reason.find("re-planning") != std::string::npos;
+    if (ground || goal)
+      replans.push_back({{"t", t.time_s},
+                         {"scope", ground ? "ground path" : "goal"},
+                         {"cause", ground ? t.reason.substr(12) : t.reason}});
+  }
+  doc["replans"] = replans;
+  doc["map_changes_notified"] = r.map_changes;
+  const auto& st = r.stages;
+  const double frames = std::max(1, st.camera_frames);
+  const double total =
+      st.slam_ms + st.map_insert_ms + st.map_layers_ms + st.roadmap_ms + st.executive_ms;
+  doc["compute_ms"] = {{"camera_frames", st.camera_frames},
+                       {"total", {{"slam", st.slam_ms},
+                                  {"map_insert", st.map_insert_ms},
+                                  {"map_layers", st.map_layers_ms},
+                                  {"roadmap", st.roadmap_ms},
+                                  {"executive", st.executive_ms},
+                                  {"onboard", total}}},
+                       {"per_frame",
+                        {{"slam", st.slam_ms / frames},
+                         {"map_insert", st.map_insert_ms / frames},
+                         {"map_layers", st.map_layers_ms / frames},
+                         {"roadmap", st.roadmap_ms / frames},
+                         {"executive", st.executive_ms / frames},
+                         {"onboard", total / frames}}}};
   return doc;
 }
 

@@ -2,6 +2,9 @@
 
 #include <poll.h>
 
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
 #include <stdexcept>
 
 #include "core/clock.hpp"
@@ -64,6 +67,34 @@ class JammableBase final : public sim::mcu::SimBaseHardware {
   std::optional<int> jammed_;
 };
 
+double threadCpuMs() {
+  timespec t{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
+
+OnlineMapReport mapReport(const OnlineMap& om, const mapping::ScenarioMaps& truth,
+                          int repairs) {
+  OnlineMapReport r;
+  r.stats = om.stats();
+  r.roadmap_repairs = repairs;
+  const auto ms = om.live().maps().occupancy.stats();
+  r.occupied_voxels = ms.occupied_voxels;
+  r.free_voxels = ms.free_voxels;
+  const auto& live = om.live().maps().costmap.costmap();
+  const auto& given = truth.costmap.costmap();
+  if (live.sizeX() == given.sizeX() && live.sizeY() == given.sizeY()) {
+    for (std::size_t i = 0; i < given.cellCount(); ++i) {
+      const bool t = given.data()[i] == mapping::kLethalObstacle;
+      const bool l = live.data()[i] == mapping::kLethalObstacle;
+      r.lethal_cells_truth += t;
+      r.lethal_cells_seen += t && l;
+      r.lethal_cells_false += l && given.data()[i] == mapping::kFreeSpace;
+    }
+  }
+  return r;
+}
+
 }  // namespace
 
 MissionWorld::MissionWorld(world::Scenario scenario)
@@ -82,10 +113,13 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
   core::RealClock wall;
   const world::Scenario& sc = mw.scenario();
   const bool use_slam = opt.perception == Perception::kSlam;
-  // The SLAM sees the profile's camera; the ground-truth run renders nothing.
-  sim::SimParams sp = use_slam ? sim::simParamsForProfile(sc.robot) : sim::SimParams{};
+  const bool online = opt.map == MapSource::kOnline;
+  // The SLAM and the live map see the profile's camera; a ground-truth run on the given map
+  // renders nothing.
+  const bool use_camera = use_slam || online;
+  sim::SimParams sp = use_camera ? sim::simParamsForProfile(sc.robot) : sim::SimParams{};
   sp.seed = opt.seed;
-  if (use_slam) {
+  if (use_camera) {
     sp.camera.enabled = true;
     if (opt.camera_width > 0) sp.camera.width = opt.camera_width;
     if (opt.camera_height > 0) sp.camera.height = opt.camera_height;
@@ -129,10 +163,27 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
   FaultyLocalization loc(use_slam ? static_cast<robot::Localization&>(*slam_loc) : truth, clock,
                          lf);
 
-  const planning::MultiModalPlanner* mm =
-      opt.policy == Policy::kEnergyOptimal ? &mw.multimodal() : nullptr;
-  const double wall_start = wall.now();  // the roadmap is built once per scenario, not per run
-  Executive exec({&clock, &fc, &base, &loc, &sc, &mw.maps(), mm}, opt.policy, opt.executive);
+  RunResult out;
+  // The map the executive plans on: the scenario's, or the robot's own, starting empty. A live
+  // map gets its own roadmap (built on the empty map, repaired as the map fills in).
+  std::optional<OnlineMap> online_map;
+  std::unique_ptr<planning::MultiModalPlanner> live_mm;
+  const double wall_start = wall.now();  // the given roadmap is built once per scenario
+  if (online) {
+    online_map.emplace(mapping::LiveMapParams::fromScenario(sc), opt.online);
+    if (opt.policy == Policy::kEnergyOptimal) {
+      const double t0 = threadCpuMs();
+      live_mm = std::make_unique<planning::MultiModalPlanner>(sc, online_map->live().maps());
+      live_mm->build();
+      out.stages.roadmap_ms += threadCpuMs() - t0;
+    }
+  }
+  const mapping::ScenarioMaps& maps = online ? online_map->live().maps() : mw.maps();
+  const planning::MultiModalPlanner* mm = nullptr;
+  if (opt.policy == Policy::kEnergyOptimal) mm = online ? live_mm.get() : &mw.multimodal();
+  Executive exec({&clock, &fc, &base, &loc, &sc.robot, &maps, mm}, opt.policy, opt.executive);
+  int repairs = 0;
+  bool dbg_done = false;
 
   double last_vision_s = -1.0;
   auto pump = [&] {
@@ -149,7 +200,22 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
       mcu.update();
       base.update();
     }
-    loc.update();
+    if (use_slam) {
+      const double t0 = threadCpuMs();
+      loc.update();
+      out.stages.slam_ms += threadCpuMs() - t0;
+    } else {
+      loc.update();
+    }
+    // Depth into the live map at the camera pose the robot believes (the SLAM's), or at the
+    // true one when the pose is ground truth.
+    if (online_map) {
+      if (use_slam) {
+        if (auto tf = slam_loc->takeTrackedFrame()) online_map->addFrame(tf->frame, tf->camera_pose);
+      } else if (auto f = sim.takeFrame()) {
+        online_map->addFrame(*f, f->camera_pose);
+      }
+    }
     // The vision pose relay (mavros' vision_pose): every new SLAM pose to the autopilot, with
     // its capture time.
     if (slam_loc) {
@@ -161,7 +227,6 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
     }
   };
 
-  RunResult out;
   out.policy = std::string(policyName(opt.policy));
   out.scenario = sc.name;
   std::optional<double> takeoff_s;
@@ -174,6 +239,21 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
   exec.start(sc.goals);
   while (!exec.finished() && sim.time() < opt.time_limit_s) {
     sim.step();
+    if (std::getenv("MORPHNAV_DEBUG_MAP") && sim.collisionCount() > 0 && !dbg_done) {
+      dbg_done = true;
+      const auto p = sim.vehicle().pose().position;
+      const auto& cm = maps.costmap.costmap();
+      int mx, my;
+      cm.worldToMap(p.x(), p.y(), mx, my);
+      for (int y = my + 12; y >= my - 12; --y) {
+        for (int x = mx - 12; x <= mx + 12; ++x) {
+          const int c = (x >= 0 && y >= 0 && x < cm.sizeX() && y < cm.sizeY()) ? cm.cost(x, y) : 0;
+          const bool known = maps.costmap.cellKnown(x, y);
+          std::fprintf(stderr, "%c", x == mx && y == my ? '@' : c == 254 ? '#' : c == 253 ? '+' : !known ? '?' : c > 128 ? 'o' : c > 0 ? '.' : ' ');
+        }
+        std::fprintf(stderr, "\n");
+      }
+    }
     const bool in_air = !sim.vehicle().airState().landed;
     if (in_air && !prev_air && !takeoff_s) takeoff_s = sim.time();
     prev_air = in_air;
@@ -190,7 +270,20 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
     pump();
     if (clock.nowNs() >= next_tick) {
       next_tick = clock.nowNs() + tick_ns;
+      if (online_map && online_map->flushIfDue(t)) {
+        const core::Aabb region = online_map->live().lastChangedRegion();
+        if (live_mm) {
+          const double t0 = threadCpuMs();
+          live_mm->repair(region);
+          out.stages.roadmap_ms += threadCpuMs() - t0;
+          ++repairs;
+        }
+        ++out.map_changes;
+        exec.notifyMapChanged("live map updated");
+      }
+      const double t0 = threadCpuMs();
       exec.tick();
+      out.stages.executive_ms += threadCpuMs() - t0;
       std::size_t now_reached = 0;
       for (const auto& g : exec.goals())
         now_reached += g.reached;
@@ -224,10 +317,23 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
   }
   out.collisions = sim.collisionCount();
   for (const auto& e : sim.eventLog())
-    if (sim::isFailure(e.type)) out.sim_failures.push_back(sim::eventTypeName(e.type));
+    if (sim::isFailure(e.type)) {
+      char where[96];
+      std::snprintf(where, sizeof where, " at t=%.2f s (%.2f, %.2f, %.2f)",
+                    1e-9 * static_cast<double>(e.stamp_ns), e.position.x(), e.position.y(),
+                    e.position.z());
+      out.sim_failures.push_back(std::string(sim::eventTypeName(e.type)) + where +
+                                 (e.text.empty() ? "" : ": " + e.text));
+    }
   out.sim_time_s = sim.time();
   out.wall_time_s = wall.now() - wall_start;
   out.trajectory_csv = sim.trajectoryCsv();
+  if (online_map) {
+    out.online_map = mapReport(*online_map, mw.maps(), repairs);
+    out.stages.map_insert_ms = online_map->stats().insert_ms;
+    out.stages.map_layers_ms = online_map->stats().layers_ms;
+  }
+  if (use_camera) out.stages.camera_frames = static_cast<int>(sim.camera().framesRendered());
   if (slam_loc) {
     out.slam = slam_loc->accuracy();
     out.slam_stats = slam_loc->slam().stats();

@@ -13,6 +13,7 @@
 #include "mapping/scenario_maps.hpp"
 #include "mission/executive.hpp"
 #include "planning/multimodal_planner.hpp"
+#include "stack/online_map.hpp"
 #include "stack/sim_pose_localization.hpp"
 #include "stack/slam_localization.hpp"
 #include "world/scenario.hpp"
@@ -56,6 +57,33 @@ class MissionWorld {
   std::unique_ptr<planning::MultiModalPlanner> mm_;
 };
 
+/// What the executive plans on.
+enum class MapSource {
+  kGiven,   ///< the scenario's geometry, known before the start (mapping::buildScenarioMaps)
+  kOnline,  ///< built from the robot's camera while it moves, starting empty (OnlineMap)
+};
+
+/// Onboard compute of one run, CPU ms of the mission thread (the simulator's own work, camera
+/// rendering included, is not in it).
+struct StageTimes {
+  double slam_ms = 0.0;          ///< SLAM front end + back end
+  double map_insert_ms = 0.0;    ///< OctoMap insertion of the depth frames
+  double map_layers_ms = 0.0;    ///< costmap / surfaces / distance field updates
+  double roadmap_ms = 0.0;       ///< MM-PRM build on the empty map + repairs
+  double executive_ms = 0.0;     ///< executive ticks (ground and multi-modal planning included)
+  int camera_frames = 0;
+};
+
+/// The live map at the end of a kOnline run, and what it did.
+struct OnlineMapReport {
+  OnlineMapStats stats;
+  int roadmap_repairs = 0;
+  std::size_t occupied_voxels = 0, free_voxels = 0;
+  /// Map quality against the scenario's geometry (the given costmap): of its lethal cells, how
+  /// many the live map has lethal too; and live lethal cells that are free in the given map.
+  std::size_t lethal_cells_truth = 0, lethal_cells_seen = 0, lethal_cells_false = 0;
+};
+
 struct GoalResult {
   GoalReport report;
   double measured_j = 0.0;  ///< battery energy from the previous goal to this one
@@ -76,6 +104,10 @@ struct RunResult {
   double wall_time_s = 0.0;
   std::string trajectory_csv;
   std::optional<SlamAccuracy> slam;  ///< with Perception::kSlam
+  std::optional<OnlineMapReport> online_map;  ///< with MapSource::kOnline
+  /// Map changes the executive was told of (kOnline), and its re-plans by cause.
+  int map_changes = 0;
+  StageTimes stages;
   slam::SlamStats slam_stats;
   // Ground truth at the end (after 2 s of settling): where the safe state left the robot.
   core::Vec3 final_position = core::Vec3::Zero();
@@ -100,6 +132,8 @@ enum class Perception {
 struct RunOptions {
   Policy policy = Policy::kGroundFirst;
   Perception perception = Perception::kTruth;
+  MapSource map = MapSource::kGiven;
+  OnlineMapParams online;
   int camera_width = 0, camera_height = 0;  ///< kSlam: 0 = the profile's
   std::uint64_t seed = 1;
   FaultSpec faults;

@@ -37,6 +37,7 @@ void SlamLocalization::update() {
   if (r.status == slam::TrackingStatus::kRelocalized || r.loop_closed) ++resets_;
   e.reset_counter = resets_;
   latest_ = e;
+  tracked_ = TrackedFrame{std::move(*frame), r.camera_pose};
   errors_.push_back((e.pose.position - sim_.groundTruthPose().position).norm());
 }
 

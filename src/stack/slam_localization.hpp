@@ -5,6 +5,7 @@
 // to make the estimate.
 
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "robot/localization.hpp"
@@ -29,6 +30,14 @@ class SlamLocalization final : public robot::Localization {
   void update() override;
   std::optional<robot::PoseEstimate> latest() const override { return latest_; }
 
+  /// The newest tracked frame with the camera pose the SLAM gave it, once (for the live map:
+  /// the depth goes where the robot believes the camera was, never where the simulator says).
+  struct TrackedFrame {
+    sim::RgbdFrame frame;
+    core::Pose3 camera_pose;
+  };
+  std::optional<TrackedFrame> takeTrackedFrame() { return std::exchange(tracked_, std::nullopt); }
+
   const slam::SlamSystem& slam() const { return slam_; }
   SlamAccuracy accuracy() const;
 
@@ -36,6 +45,7 @@ class SlamLocalization final : public robot::Localization {
   sim::Simulation& sim_;
   slam::SlamSystem slam_;
   std::optional<robot::PoseEstimate> latest_;
+  std::optional<TrackedFrame> tracked_;
   unsigned resets_ = 0;
   std::vector<double> errors_;
   double ms_total_ = 0.0;

@@ -106,9 +106,10 @@ void expectSameSurfaces(const DrivableSurfaces& a, const DrivableSurfaces& b) {
 // A full rebuild of every layer from the live map's occupancy.
 void expectEqualsFullRebuild(const LiveMap& live) {
   const LiveMapParams& p = live.params();
-  CostmapParams cp = p.costmap;
-  cp.unknown_cost = p.unknown_cost;
-  cp.distance_max = live.maps().costmap.params().distance_max;
+  // The live map's costmap parameters (its unknown policy, wall extension and distance cap).
+  const CostmapParams cp = live.maps().costmap.params();
+  EXPECT_EQ(cp.unknown_cost, p.unknown_cost);
+  EXPECT_EQ(cp.unknown_obstacle_extension, p.unknown_obstacle_extension);
   CostmapBuilder full(p.bounds, p.ground_height, cp);
   full.build(live.maps().occupancy);
   expectSameCostmap(live.maps().costmap, full);

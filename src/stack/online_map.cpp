@@ -1,0 +1,56 @@
+#include "stack/online_map.hpp"
+
+#include <ctime>
+#include <stdexcept>
+
+namespace morphnav::stack {
+namespace {
+
+double cpuMs() {
+  timespec t{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
+
+}  // namespace
+
+OnlineMap::OnlineMap(const mapping::LiveMapParams& map_params, const OnlineMapParams& params)
+    : params_(params), live_(map_params) {
+  if (params.stride < 1) throw std::invalid_argument("OnlineMap: stride must be >= 1");
+  if (params.insert_every < 1) throw std::invalid_argument("OnlineMap: insert_every must be >= 1");
+  if (!(params.layer_period_s >= 0.0))
+    throw std::invalid_argument("OnlineMap: layer_period_s must be >= 0");
+}
+
+void OnlineMap::addFrame(const sim::RgbdFrame& frame, const core::Pose3& camera_in_map) {
+  if (stats_.frames_seen++ % params_.insert_every != 0) return;
+  // The simulator's pixel (u, v) centre is at u + 0.5; the live map's at u.
+  mapping::DepthFrame d;
+  d.intrinsics.width = frame.intrinsics.width;
+  d.intrinsics.height = frame.intrinsics.height;
+  d.intrinsics.fx = frame.intrinsics.fx;
+  d.intrinsics.fy = frame.intrinsics.fy;
+  d.intrinsics.cx = frame.intrinsics.cx - 0.5;
+  d.intrinsics.cy = frame.intrinsics.cy - 0.5;
+  d.depth_m = frame.depth;
+  d.camera_pose = camera_in_map;
+  const double t0 = cpuMs();
+  const mapping::LiveMapUpdate u =
+      live_.integrateDepthImage(d, params_.stride, params_.max_range_m);
+  stats_.insert_ms += cpuMs() - t0;
+  ++stats_.frames_inserted;
+  stats_.rays += u.points;
+  stats_.voxels_changed += u.voxels_changed;
+}
+
+bool OnlineMap::flushIfDue(double now_s) {
+  if (now_s < last_flush_s_ + params_.layer_period_s || !live_.hasPendingChanges()) return false;
+  last_flush_s_ = now_s;
+  const double t0 = cpuMs();
+  const bool changed = live_.flushLayers();
+  stats_.layers_ms += cpuMs() - t0;
+  if (changed) ++stats_.layer_updates;
+  return changed;
+}
+
+}  // namespace morphnav::stack

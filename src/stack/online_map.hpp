@@ -1,0 +1,70 @@
+#pragma once
+// The robot's map built from its own camera while it moves (`--map online`): every depth frame
+// of the D455 goes into a mapping::LiveMap at the pose the robot believes the camera had when the
+// frame was captured (the SLAM's camera pose, or ground truth with --perception truth), and the
+// layers (costmap, drivable surfaces, distance field) are brought up to date at most every
+// `layer_period_s` — the sensor rate and the layers' rate are decoupled as in Nav2's costmap
+// (observation buffer at the sensor rate, update_frequency for the layers). After each layer
+// update that changed something, the owner repairs the roadmap and tells the executive.
+//
+// The map starts empty (nothing of the scenario but its bounds and ground height): unknown ground
+// is drivable at LiveMapParams::unknown_cost, unknown air is never free for flight.
+
+#include <cstddef>
+#include <cstdint>
+
+#include "core/geometry.hpp"
+#include "mapping/live_map.hpp"
+#include "robot/robot_profile.hpp"
+#include "sim/rgbd_camera.hpp"
+
+namespace morphnav::stack {
+
+struct OnlineMapParams {
+  /// Every `stride`-th pixel in u and v becomes a ray: 16 at 640x480 gives 40 x 30 rays, about
+  /// 2.2 degrees apart (9 cm at 2.5 m, under two 5 cm voxels). The OctoMap insertion costs in
+  /// proportion to rays x range; inflation closes the gaps between hits on a wall.
+  int stride = 16;
+  /// Rays are cut here: free space is cleared up to it, nothing beyond is marked. The D455's
+  /// depth error grows with the square of range (about 2 % at 4 m); RTAB-Map's Grid/RangeMax
+  /// default is 5 m.
+  double max_range_m = 4.0;
+  int insert_every = 1;         ///< insert every n-th camera frame
+  double layer_period_s = 0.5;  ///< layers updated (and the planners told) at most this often
+};
+
+struct OnlineMapStats {
+  int frames_seen = 0;
+  int frames_inserted = 0;
+  int layer_updates = 0;  ///< flushes that changed something
+  std::size_t rays = 0;
+  std::size_t voxels_changed = 0;
+  double insert_ms = 0.0;  ///< CPU, OctoMap insertion, total
+  double layers_ms = 0.0;  ///< CPU, layer updates, total
+};
+
+class OnlineMap {
+ public:
+  OnlineMap(const mapping::LiveMapParams& map_params, const OnlineMapParams& params = {});
+
+  /// One camera frame; `camera_in_map` is the optical frame's pose as estimated (not the
+  /// frame's ground-truth camera_pose, unless that is the estimate). Integrates into the
+  /// OctoMap only; flushIfDue() updates the layers.
+  void addFrame(const sim::RgbdFrame& frame, const core::Pose3& camera_in_map);
+  /// Updates the layers when `now_s` is at least layer_period_s after the last update and
+  /// something changed; true when the layers changed (the live map's callback has then run).
+  bool flushIfDue(double now_s);
+
+  const mapping::LiveMap& live() const { return live_; }
+  mapping::LiveMap& live() { return live_; }
+  const OnlineMapParams& params() const { return params_; }
+  const OnlineMapStats& stats() const { return stats_; }
+
+ private:
+  OnlineMapParams params_;
+  mapping::LiveMap live_;
+  OnlineMapStats stats_;
+  double last_flush_s_ = -1e9;
+};
+
+}  // namespace morphnav::stack
