@@ -322,6 +322,15 @@ bool Executive::planGroundFirst(std::string& why) {
   return true;
 }
 
+bool Executive::mapHasUnknown() const {
+  const auto& cb = ctx_.maps->costmap;
+  const auto& cm = cb.costmap();
+  for (int j = 0; j < cm.sizeY(); ++j)
+    for (int i = 0; i < cm.sizeX(); ++i)
+      if (!cb.cellKnown(i, j)) return true;
+  return false;
+}
+
 Leg Executive::flyLegTo(const core::Vec3& goal) const {
   // The paper: take off to a fixed height, straight line at that height, land on the target.
   Leg leg = Leg::fly(goal);
@@ -350,7 +359,15 @@ bool Executive::planEnergyOptimal(std::string& why) {
   }
   if (!plan.feasible) {
     why = "multi-modal plan infeasible: " + plan.reason;
-    return false;
+    if (!params_.explore_unknown_by_air || !mapHasUnknown()) return false;
+    // On a map still being built the roadmap only knows explored air (unknown is never free for
+    // flight), so a goal behind a wall the camera cannot see over, or a take-off under unseen
+    // air, has no plan yet: decide as the paper does (drive if the ground planner finds a path,
+    // else the fixed-height straight flight) and plan again at the next goal.
+    std::string paper_why;
+    planGroundFirst(paper_why);
+    why += "; not decidable on the known map, the paper's policy: " + paper_why;
+    return true;
   }
   for (const auto& s : plan.segments) {
     if (s.waypoints.empty()) continue;

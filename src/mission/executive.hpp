@@ -107,6 +107,7 @@ class Executive {
   bool planGroundFirst(std::string& why);
   bool planEnergyOptimal(std::string& why);
   Leg flyLegTo(const core::Vec3& goal) const;
+  bool mapHasUnknown() const;  ///< any costmap cell not yet seen (a map being built)
   void startNextLeg(const std::string& reason);
   void goalReached();
   // Ground (executive_ground.cpp).

@@ -85,6 +85,10 @@ struct ExecutiveParams {
   /// ground alternative (on a live map: the robot has seen the wall): the policy then decides
   /// (ground-first flies). After this many re-plans of one goal it fails with no_path.
   int max_goal_replans = 20;
+  /// Energy-optimal on a map with unexplored space: when the roadmap has no plan for the goal,
+  /// decide as ground-first does (ground path if the grid planner finds one, else the paper's
+  /// fixed-height straight flight) instead of failing. False: fail the goal with no_path.
+  bool explore_unknown_by_air = true;
 };
 
 }  // namespace morphnav::mission

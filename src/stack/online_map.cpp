@@ -1,5 +1,6 @@
 #include "stack/online_map.hpp"
 
+#include <cmath>
 #include <ctime>
 #include <stdexcept>
 
@@ -18,7 +19,9 @@ OnlineMap::OnlineMap(const mapping::LiveMapParams& map_params, const OnlineMapPa
     : params_(params), live_(map_params) {
   if (params.stride < 1) throw std::invalid_argument("OnlineMap: stride must be >= 1");
   if (params.insert_every < 1) throw std::invalid_argument("OnlineMap: insert_every must be >= 1");
-  if (!(params.layer_period_s >= 0.0))
+  if (!(params.max_range_m > 0.0) || !std::isfinite(params.max_range_m))
+    throw std::invalid_argument("OnlineMap: max_range_m must be finite and > 0");
+  if (!(params.layer_period_s >= 0.0) || !std::isfinite(params.layer_period_s))
     throw std::invalid_argument("OnlineMap: layer_period_s must be >= 0");
 }
 

@@ -74,10 +74,10 @@ double threadCpuMs() {
 }
 
 OnlineMapReport mapReport(const OnlineMap& om, const mapping::ScenarioMaps& truth,
-                          int repairs) {
+                          int rebuilds) {
   OnlineMapReport r;
   r.stats = om.stats();
-  r.roadmap_repairs = repairs;
+  r.roadmap_rebuilds = rebuilds;
   const auto ms = om.live().maps().occupancy.stats();
   r.occupied_voxels = ms.occupied_voxels;
   r.free_voxels = ms.free_voxels;
@@ -182,7 +182,8 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
   const planning::MultiModalPlanner* mm = nullptr;
   if (opt.policy == Policy::kEnergyOptimal) mm = online ? live_mm.get() : &mw.multimodal();
   Executive exec({&clock, &fc, &base, &loc, &sc.robot, &maps, mm}, opt.policy, opt.executive);
-  int repairs = 0;
+  int rebuilds = 0;
+  bool roadmap_stale = false;
   bool dbg_done = false;
 
   double last_vision_s = -1.0;
@@ -271,15 +272,19 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
     if (clock.nowNs() >= next_tick) {
       next_tick = clock.nowNs() + tick_ns;
       if (online_map && online_map->flushIfDue(t)) {
-        const core::Aabb region = online_map->live().lastChangedRegion();
-        if (live_mm) {
-          const double t0 = threadCpuMs();
-          live_mm->repair(region);
-          out.stages.roadmap_ms += threadCpuMs() - t0;
-          ++repairs;
-        }
+        roadmap_stale = live_mm != nullptr;
         ++out.map_changes;
         exec.notifyMapChanged("live map updated");
+      }
+      // The roadmap follows the live map when the executive is about to plan on it. Rebuilt, not
+      // repaired: on a lazy roadmap repairRoadmap validates every edge and adds nodes each time
+      // (cast_arena, 78 repairs: 55 ms for the first, 5 s on average), a lazy build 40-50 ms.
+      if (roadmap_stale && exec.state() == mission::State::kPlanning) {
+        const double t0 = threadCpuMs();
+        live_mm->build();
+        out.stages.roadmap_ms += threadCpuMs() - t0;
+        ++rebuilds;
+        roadmap_stale = false;
       }
       const double t0 = threadCpuMs();
       exec.tick();
@@ -329,7 +334,7 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
   out.wall_time_s = wall.now() - wall_start;
   out.trajectory_csv = sim.trajectoryCsv();
   if (online_map) {
-    out.online_map = mapReport(*online_map, mw.maps(), repairs);
+    out.online_map = mapReport(*online_map, mw.maps(), rebuilds);
     out.stages.map_insert_ms = online_map->stats().insert_ms;
     out.stages.map_layers_ms = online_map->stats().layers_ms;
   }

@@ -77,7 +77,7 @@ struct StageTimes {
 /// The live map at the end of a kOnline run, and what it did.
 struct OnlineMapReport {
   OnlineMapStats stats;
-  int roadmap_repairs = 0;
+  int roadmap_rebuilds = 0;  ///< MM-PRM rebuilt on the live map before a plan
   std::size_t occupied_voxels = 0, free_voxels = 0;
   /// Map quality against the scenario's geometry (the given costmap): of its lethal cells, how
   /// many the live map has lethal too; and live lethal cells that are free in the given map.

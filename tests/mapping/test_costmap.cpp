@@ -165,6 +165,54 @@ TEST(Costmap, IncrementalUpdateEqualsFullRebuild) {
   EXPECT_GT(full.lethalCells(), 100u);
 }
 
+TEST(Costmap, KnownObstaclesExtendIntoUnknownButNotIntoKnownFreeAndDoNotChain) {
+  // Floor seen for x in [0.5, 1.5), a post seen at cell (30, 40) (x 1.50..1.55), nothing east
+  // of it: the post's unknown surroundings within the extension become obstacle cells.
+  OccupancyMap map(0.05);
+  PointCloud pts;
+  for (int i = 10; i < 30; ++i) {
+    for (int j = 10; j < 70; ++j)
+      pts.emplace_back(0.025f + i * 0.05f, 0.025f + j * 0.05f, -0.02f);
+  }
+  for (int k = 1; k < 10; ++k)
+    pts.emplace_back(1.525f, 2.025f, 0.025f + k * 0.05f);
+  map.insertPointCloud(pts, {1.0, 2.0, 1.0});
+  CostmapParams p;
+  p.unknown_cost = 128;
+  p.unknown_obstacle_extension = 0.3;
+  CostmapBuilder with(kArea, 0.0, p);
+  with.build(map);
+  p.unknown_obstacle_extension = 0.0;
+  CostmapBuilder without(kArea, 0.0, p);
+  without.build(map);
+  const Costmap2D& a = with.costmap();
+  const Costmap2D& b = without.costmap();
+  ASSERT_EQ(a.cost(30, 40), kLethalObstacle);
+  ASSERT_FALSE(with.cellKnown(35, 40));
+  ASSERT_TRUE(with.cellKnown(28, 40));
+  EXPECT_EQ(a.cost(35, 40), kLethalObstacle);  // unknown, 0.25 m from the post
+  EXPECT_EQ(a.cost(36, 40), kLethalObstacle);  // 0.30 m: the extension's edge
+  EXPECT_EQ(a.cost(30, 46), kLethalObstacle);  // unknown, 0.30 m north of it
+  EXPECT_EQ(b.cost(35, 40), inflationCost(0.25, p));  // off: only inflated
+  EXPECT_NE(a.cost(37, 40), kLethalObstacle);  // 0.35 m: beyond the extension
+  EXPECT_EQ(a.cost(37, 40), kInscribedInflatedObstacle);  // but inflated from it
+  EXPECT_NE(a.cost(42, 40), kLethalObstacle);  // 0.6 m: within 0.3 m of an extension cell
+  EXPECT_EQ(a.cost(28, 40), kInscribedInflatedObstacle);  // known floor 0.1 m away: inflated
+  EXPECT_EQ(b.cost(28, 40), kInscribedInflatedObstacle);
+  // Far from the post, unknown cells keep the unknown cost either way.
+  EXPECT_EQ(a.cost(60, 10), 128);
+  EXPECT_EQ(b.cost(60, 10), 128);
+  // The extension is part of incremental updates too.
+  CostmapBuilder inc(kArea, 0.0, with.params());
+  OccupancyMap empty(0.05);
+  inc.build(empty);
+  inc.update(map, touchedRegion(pts, {1.0, 2.0, 1.0}));
+  int diff = 0;
+  for (std::size_t i = 0; i < a.cellCount(); ++i)
+    diff += inc.costmap().data()[i] != a.data()[i];
+  EXPECT_EQ(diff, 0);
+}
+
 TEST(InflationCost, MatchesCostmap2dFormula) {
   CostmapParams p;
   EXPECT_EQ(inflationCost(0.0, p), 254);

@@ -182,6 +182,38 @@ TEST(LiveMap, IncrementalUpdatesEqualFullRebuild) {
   expectEqualsFullRebuild(live);
 }
 
+TEST(LiveMap, FramesIntegratedThenFlushedOnceEqualOneUpdatePerFrame) {
+  const world::Scenario sc = scenarioOf(baseSolids());
+  LiveMap each(sc), batched(sc);
+  int calls = 0;
+  core::Aabb notified;
+  batched.setChangeCallback([&](const core::Aabb& box) {
+    ++calls;
+    notified = box;
+  });
+  const std::uint64_t rev = batched.revision();
+  EXPECT_FALSE(batched.flushLayers());  // nothing integrated yet
+  for (const auto& p : poses()) {
+    const auto pts = renderFrame(sc.world, p, 6, kRange);
+    each.insertDepthFrame(pts, p, kRange);
+    const LiveMapUpdate u = batched.integrateDepthFrame(pts, p, kRange);
+    EXPECT_FALSE(u.changed);  // layers not touched yet
+    EXPECT_GT(u.voxels_changed, 0u);
+  }
+  EXPECT_TRUE(batched.hasPendingChanges());
+  EXPECT_EQ(calls, 0);
+  EXPECT_EQ(batched.revision(), rev);
+  EXPECT_TRUE(batched.flushLayers());
+  EXPECT_FALSE(batched.hasPendingChanges());
+  EXPECT_EQ(calls, 1);
+  EXPECT_EQ(batched.revision(), rev + 1);
+  EXPECT_TRUE(notified.contains(poses()[3].position));  // the union of every frame's change
+  expectSameCostmap(batched.maps().costmap, each.maps().costmap);
+  expectSameField(*batched.maps().distance_field, *each.maps().distance_field);
+  expectEqualsFullRebuild(batched);
+  EXPECT_FALSE(batched.flushLayers());
+}
+
 TEST(LiveMap, DistanceFieldWindowUpdateEqualsRebuild) {
   // Small changes in a large field: the update takes the windowed path.
   for (const bool unknown_occ : {false, true}) {

@@ -1,0 +1,85 @@
+// The paper's mission flow from an empty map (`--map online`): the robot builds its map from
+// its own depth camera while it moves; ground-first flies only after its own map shows no ground
+// path. Checked against the omniscient run (the scenario's geometry given before the start).
+// The camera is rendered at 320 x 240 (stride 8: the same 40 x 30 rays as 640 x 480 at 16) to
+// keep the test's wall time down; the pose is ground truth (the SLAM in the loop is covered by
+// test_slam_mission.cpp).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+
+#include "stack/sim_runner.hpp"
+
+using namespace morphnav;
+using mission::Policy;
+using mission::State;
+
+namespace {
+
+stack::MissionWorld& castArena() {
+  static stack::MissionWorld w(world::loadBuiltinScenario("cast_arena"));
+  return w;
+}
+
+stack::RunOptions onlineOptions(Policy p) {
+  stack::RunOptions opt;
+  opt.policy = p;
+  opt.map = stack::MapSource::kOnline;
+  opt.camera_width = 320;
+  opt.camera_height = 240;
+  opt.online.stride = 8;
+  return opt;
+}
+
+bool contains(const std::string& s, const std::string& what) {
+  return s.find(what) != std::string::npos;
+}
+
+}  // namespace
+
+TEST(OnlineMapMission, GroundFirstFliesOnlyAfterItsOwnMapShowsNoGroundPath) {
+  const stack::RunResult r = stack::runSimMission(castArena(), onlineOptions(Policy::kGroundFirst));
+  ASSERT_EQ(r.outcome, "success");
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_TRUE(r.sim_failures.empty());
+  ASSERT_EQ(r.goals.size(), 3u);
+  EXPECT_TRUE(r.goals[0].report.reached && r.goals[1].report.reached && r.goals[2].report.reached);
+  // Waypoint 2 (inside the enclosure): first driven towards through unknown space, then, once
+  // the walls seen left no ground path, morph and fly.
+  EXPECT_EQ(r.goals[1].report.modes, (std::vector<std::string>{"ground", "transition", "air"}));
+  EXPECT_GT(r.goals[1].report.distance_ground_m, 1.0);
+  const auto morph = std::find_if(r.transitions.begin(), r.transitions.end(), [](const auto& t) {
+    return t.to == State::kMorphingToUas;
+  });
+  ASSERT_NE(morph, r.transitions.end());
+  ASSERT_NE(morph, r.transitions.begin());
+  const auto before = std::prev(morph);
+  EXPECT_EQ(before->to, State::kPlanning);
+  EXPECT_TRUE(contains(before->reason, "ground path blocked, no ground alternative"))
+      << before->reason;
+  EXPECT_TRUE(contains(morph->reason, "ground planner: no_path")) << morph->reason;
+  // The executive planned on the live map and was told of its changes.
+  ASSERT_TRUE(r.online_map.has_value());
+  EXPECT_GT(r.map_changes, 10);
+  EXPECT_GT(r.online_map->stats.frames_inserted, 300);
+  // The map it built: most of the true obstacle cells it passed, nothing where there is none.
+  const auto& m = *r.online_map;
+  EXPECT_GT(m.lethal_cells_seen, m.lethal_cells_truth / 2);
+  EXPECT_EQ(m.lethal_cells_false, 0u);
+  // Energy against the omniscient run of the same policy (measured: +0.2 % at 640 x 480).
+  stack::RunOptions given;
+  const stack::RunResult omniscient = stack::runSimMission(castArena(), given);
+  ASSERT_EQ(omniscient.outcome, "success");
+  EXPECT_LT(std::abs(r.measuredTotal() - omniscient.measuredTotal()),
+            0.10 * omniscient.measuredTotal());
+}
+
+TEST(OnlineMapMission, BadOnlineParametersAreRejectedBeforeTheRun) {
+  stack::RunOptions opt = onlineOptions(Policy::kGroundFirst);
+  opt.online.stride = 0;
+  EXPECT_THROW(stack::runSimMission(castArena(), opt), std::invalid_argument);
+  opt = onlineOptions(Policy::kGroundFirst);
+  opt.online.max_range_m = -1.0;
+  EXPECT_THROW(stack::runSimMission(castArena(), opt), std::invalid_argument);
+}
