@@ -2,6 +2,7 @@
 // [--map given|online] [--seed N] [--out DIR] [--json] [--faults SPEC]`: one simulated mission
 // through the real MAVLink and MCU drivers.
 
+#include <cmath>
 #include <iostream>
 
 #include "cli_common.hpp"
@@ -20,6 +21,7 @@ struct SimArgs {
   std::string faults;
   std::string perception = "truth";
   std::string map = "given";
+  stack::OnlineMapParams online;
   int camera_width = 0, camera_height = 0;
   bool json = false;
 };
@@ -91,6 +93,12 @@ void registerSimCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--map", args->map,
                   "given (the scenario's geometry) | online (built from the camera, from empty)")
       ->capture_default_str();
+  cmd->add_option("--map-stride", args->online.stride, "online: pixels between depth rays")
+      ->capture_default_str();
+  cmd->add_option("--map-every", args->online.insert_every, "online: insert every n-th frame")
+      ->capture_default_str();
+  cmd->add_option("--map-range", args->online.max_range_m, "online: ray length cut, m")
+      ->capture_default_str();
   cmd->add_option("--camera-width", args->camera_width, "image width (profile's)");
   cmd->add_option("--camera-height", args->camera_height, "image height (profile's)");
   cmd->add_flag("--json", args->json, "print summary.json on stdout");
@@ -111,6 +119,11 @@ void registerSimCommand(CLI::App& app, int& exit_code) {
       } else if (args->map != "given") {
         throw InputError("--map: expected given or online, got '" + args->map + "'");
       }
+      if (args->online.stride < 1 || args->online.insert_every < 1 ||
+          !(args->online.max_range_m > 0.0) || !std::isfinite(args->online.max_range_m)) {
+        throw InputError("--map-stride and --map-every must be >= 1, --map-range > 0");
+      }
+      opt.online = args->online;
       opt.camera_width = args->camera_width;
       opt.camera_height = args->camera_height;
       try {

@@ -138,8 +138,7 @@ void LiveMap::notify(const core::Aabb& region) {
 }
 
 LiveMapUpdate LiveMap::integrateDepthFrame(const std::vector<Eigen::Vector3f>& points_in_camera,
-                                           const core::Pose3& camera_in_map,
-                                           double max_range_m) {
+                                           const core::Pose3& camera_in_map, double max_range_m) {
   checkRange(max_range_m);
   const octomap::Pointcloud cloud =
       toMapCloud(points_in_camera, camera_in_map, params_.endpoint_push);

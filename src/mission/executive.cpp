@@ -23,10 +23,11 @@ Executive::Executive(ExecutiveContext ctx, Policy policy, ExecutiveParams params
     : ctx_(ctx),
       policy_(policy),
       params_(params),
-      profile_((ctx.profile && ctx.maps && ctx.clock && ctx.fc && ctx.base && ctx.localization)
-                   ? *ctx.profile
-                   : throw std::invalid_argument(
-                         "Executive: clock, fc, base, localization, profile and maps are required")),
+      profile_(
+          (ctx.profile && ctx.maps && ctx.clock && ctx.fc && ctx.base && ctx.localization)
+              ? *ctx.profile
+              : throw std::invalid_argument(
+                    "Executive: clock, fc, base, localization, profile and maps are required")),
       energy_(profile_),
       predictor_(energy_, params_) {
   const auto& map = ctx_.maps->costmap.costmap();

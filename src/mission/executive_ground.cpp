@@ -89,7 +89,8 @@ void Executive::tickDriving() {
       return;
     }
     ++goal_replans_;
-    transition(State::kPlanning, "ground path blocked, no ground alternative: re-planning the goal");
+    transition(State::kPlanning,
+               "ground path blocked, no ground alternative: re-planning the goal");
     return;
   }
   const auto& odo = ctx_.base->status().odometry;

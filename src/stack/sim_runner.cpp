@@ -3,7 +3,6 @@
 #include <poll.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <ctime>
 #include <stdexcept>
 
@@ -73,8 +72,7 @@ double threadCpuMs() {
   return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
 }
 
-OnlineMapReport mapReport(const OnlineMap& om, const mapping::ScenarioMaps& truth,
-                          int rebuilds) {
+OnlineMapReport mapReport(const OnlineMap& om, const mapping::ScenarioMaps& truth, int rebuilds) {
   OnlineMapReport r;
   r.stats = om.stats();
   r.roadmap_rebuilds = rebuilds;
@@ -184,7 +182,6 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
   Executive exec({&clock, &fc, &base, &loc, &sc.robot, &maps, mm}, opt.policy, opt.executive);
   int rebuilds = 0;
   bool roadmap_stale = false;
-  bool dbg_done = false;
 
   double last_vision_s = -1.0;
   auto pump = [&] {
@@ -212,7 +209,8 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
     // true one when the pose is ground truth.
     if (online_map) {
       if (use_slam) {
-        if (auto tf = slam_loc->takeTrackedFrame()) online_map->addFrame(tf->frame, tf->camera_pose);
+        if (auto tf = slam_loc->takeTrackedFrame())
+          online_map->addFrame(tf->frame, tf->camera_pose);
       } else if (auto f = sim.takeFrame()) {
         online_map->addFrame(*f, f->camera_pose);
       }
@@ -240,21 +238,6 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
   exec.start(sc.goals);
   while (!exec.finished() && sim.time() < opt.time_limit_s) {
     sim.step();
-    if (std::getenv("MORPHNAV_DEBUG_MAP") && sim.collisionCount() > 0 && !dbg_done) {
-      dbg_done = true;
-      const auto p = sim.vehicle().pose().position;
-      const auto& cm = maps.costmap.costmap();
-      int mx, my;
-      cm.worldToMap(p.x(), p.y(), mx, my);
-      for (int y = my + 12; y >= my - 12; --y) {
-        for (int x = mx - 12; x <= mx + 12; ++x) {
-          const int c = (x >= 0 && y >= 0 && x < cm.sizeX() && y < cm.sizeY()) ? cm.cost(x, y) : 0;
-          const bool known = maps.costmap.cellKnown(x, y);
-          std::fprintf(stderr, "%c", x == mx && y == my ? '@' : c == 254 ? '#' : c == 253 ? '+' : !known ? '?' : c > 128 ? 'o' : c > 0 ? '.' : ' ');
-        }
-        std::fprintf(stderr, "\n");
-      }
-    }
     const bool in_air = !sim.vehicle().airState().landed;
     if (in_air && !prev_air && !takeoff_s) takeoff_s = sim.time();
     prev_air = in_air;

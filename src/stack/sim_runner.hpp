@@ -66,11 +66,11 @@ enum class MapSource {
 /// Onboard compute of one run, CPU ms of the mission thread (the simulator's own work, camera
 /// rendering included, is not in it).
 struct StageTimes {
-  double slam_ms = 0.0;          ///< SLAM front end + back end
-  double map_insert_ms = 0.0;    ///< OctoMap insertion of the depth frames
-  double map_layers_ms = 0.0;    ///< costmap / surfaces / distance field updates
-  double roadmap_ms = 0.0;       ///< MM-PRM build on the empty map + repairs
-  double executive_ms = 0.0;     ///< executive ticks (ground and multi-modal planning included)
+  double slam_ms = 0.0;        ///< SLAM front end + back end
+  double map_insert_ms = 0.0;  ///< OctoMap insertion of the depth frames
+  double map_layers_ms = 0.0;  ///< costmap / surfaces / distance field updates
+  double roadmap_ms = 0.0;     ///< MM-PRM build on the empty map + repairs
+  double executive_ms = 0.0;   ///< executive ticks (ground and multi-modal planning included)
   int camera_frames = 0;
 };
 
@@ -103,7 +103,7 @@ struct RunResult {
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
   std::string trajectory_csv;
-  std::optional<SlamAccuracy> slam;  ///< with Perception::kSlam
+  std::optional<SlamAccuracy> slam;           ///< with Perception::kSlam
   std::optional<OnlineMapReport> online_map;  ///< with MapSource::kOnline
   /// Map changes the executive was told of (kOnline), and its re-plans by cause.
   int map_changes = 0;

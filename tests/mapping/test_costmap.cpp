@@ -190,11 +190,11 @@ TEST(Costmap, KnownObstaclesExtendIntoUnknownButNotIntoKnownFreeAndDoNotChain) {
   ASSERT_EQ(a.cost(30, 40), kLethalObstacle);
   ASSERT_FALSE(with.cellKnown(35, 40));
   ASSERT_TRUE(with.cellKnown(28, 40));
-  EXPECT_EQ(a.cost(35, 40), kLethalObstacle);  // unknown, 0.25 m from the post
-  EXPECT_EQ(a.cost(36, 40), kLethalObstacle);  // 0.30 m: the extension's edge
-  EXPECT_EQ(a.cost(30, 46), kLethalObstacle);  // unknown, 0.30 m north of it
-  EXPECT_EQ(b.cost(35, 40), inflationCost(0.25, p));  // off: only inflated
-  EXPECT_NE(a.cost(37, 40), kLethalObstacle);  // 0.35 m: beyond the extension
+  EXPECT_EQ(a.cost(35, 40), kLethalObstacle);             // unknown, 0.25 m from the post
+  EXPECT_EQ(a.cost(36, 40), kLethalObstacle);             // 0.30 m: the extension's edge
+  EXPECT_EQ(a.cost(30, 46), kLethalObstacle);             // unknown, 0.30 m north of it
+  EXPECT_EQ(b.cost(35, 40), inflationCost(0.25, p));      // off: only inflated
+  EXPECT_NE(a.cost(37, 40), kLethalObstacle);             // 0.35 m: beyond the extension
   EXPECT_EQ(a.cost(37, 40), kInscribedInflatedObstacle);  // but inflated from it
   EXPECT_NE(a.cost(42, 40), kLethalObstacle);  // 0.6 m: within 0.3 m of an extension cell
   EXPECT_EQ(a.cost(28, 40), kInscribedInflatedObstacle);  // known floor 0.1 m away: inflated

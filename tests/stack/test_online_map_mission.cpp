@@ -49,9 +49,8 @@ TEST(OnlineMapMission, GroundFirstFliesOnlyAfterItsOwnMapShowsNoGroundPath) {
   // the walls seen left no ground path, morph and fly.
   EXPECT_EQ(r.goals[1].report.modes, (std::vector<std::string>{"ground", "transition", "air"}));
   EXPECT_GT(r.goals[1].report.distance_ground_m, 1.0);
-  const auto morph = std::find_if(r.transitions.begin(), r.transitions.end(), [](const auto& t) {
-    return t.to == State::kMorphingToUas;
-  });
+  const auto morph = std::find_if(r.transitions.begin(), r.transitions.end(),
+                                  [](const auto& t) { return t.to == State::kMorphingToUas; });
   ASSERT_NE(morph, r.transitions.end());
   ASSERT_NE(morph, r.transitions.begin());
   const auto before = std::prev(morph);
