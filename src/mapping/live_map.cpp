@@ -1,11 +1,14 @@
 #include "mapping/live_map.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <octomap/OcTree.h>
 
@@ -63,32 +66,263 @@ void checkRange(double max_range_m) {
   }
 }
 
-// Camera-frame points to the map frame, each endpoint moved `push` further along its ray.
-octomap::Pointcloud toMapCloud(const std::vector<Eigen::Vector3f>& pts, const core::Pose3& pose,
-                               double push) {
+void checkPose(const core::Pose3& pose) {
   if (!pose.position.allFinite() || !pose.orientation.coeffs().allFinite() ||
       !(pose.orientation.norm() > 1e-9)) {
     throw std::invalid_argument("LiveMap: camera pose is not finite");
   }
+}
+
+// Camera-frame point `i` to the map frame (r: the camera's rotation), the endpoint moved `push`
+// further along its ray.
+octomap::point3d toMapPoint(const Eigen::Vector3f& pt, std::size_t i, const Eigen::Matrix3d& r,
+                            const core::Vec3& position, double push) {
+  if (!pt.allFinite()) {
+    throw std::invalid_argument("LiveMap: point " + std::to_string(i) +
+                                " is not finite (drop no-return pixels before inserting)");
+  }
+  const core::Vec3 ray = r * pt.cast<double>();
+  const double len = ray.norm();
+  const core::Vec3 p = position + (len > 0.0 ? ray * (1.0 + push / len) : ray);
+  return {float(p.x()), float(p.y()), float(p.z())};
+}
+
+// Camera-frame points to the map frame, each endpoint moved `push` further along its ray.
+octomap::Pointcloud toMapCloud(const std::vector<Eigen::Vector3f>& pts, const core::Pose3& pose,
+                               double push) {
+  checkPose(pose);
   const Eigen::Matrix3d r = pose.orientation.normalized().toRotationMatrix();
   octomap::Pointcloud cloud;
   cloud.reserve(pts.size());
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    if (!pts[i].allFinite()) {
-      throw std::invalid_argument("LiveMap: point " + std::to_string(i) +
-                                  " is not finite (drop no-return pixels before inserting)");
-    }
-    const core::Vec3 ray = r * pts[i].cast<double>();
-    const double len = ray.norm();
-    const core::Vec3 p = pose.position + (len > 0.0 ? ray * (1.0 + push / len) : ray);
-    cloud.push_back(float(p.x()), float(p.y()), float(p.z()));
-  }
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    cloud.push_back(toMapPoint(pts[i], i, r, pose.position, push));
   return cloud;
 }
 
 octomap::point3d toOcto(const core::Vec3& p) {
   return {float(p.x()), float(p.y()), float(p.z())};
 }
+
+// --- Batched insertion -------------------------------------------------------------------------
+// OcTree::insertPointCloud updates each key of the frame with updateNode(key, hit, false): a
+// search (the early abort at the clamping bound), a descent that expands pruned nodes and
+// creates missing ones, and on the way back up a prune attempt or an inner-node update at every
+// level. Here the keys are sorted in the tree's depth-first order (Morton code, OctoMap's child
+// index bits per level), and one walk over the tree applies all of them: each node is visited
+// once, and its prune attempt / inner update is done once, after all its children are final.
+// The result is the same tree: a voxel's update does not depend on the other voxels' (the sets
+// are disjoint, expanding / pruning keeps every voxel's value), a node is expanded exactly when
+// some key below it is not aborted, and the last prune attempt / inner update of a node in
+// sequential order also happens after all keys below it, on the same children.
+
+// Spreads the 16 bits of v to every third bit (bit i to bit 3 i).
+std::uint64_t spreadBits(std::uint64_t v) {
+  v &= 0xffffu;
+  v = (v | (v << 16)) & 0x0000ff0000ffull;
+  v = (v | (v << 8)) & 0x00f00f00f00full;
+  v = (v | (v << 4)) & 0x0c30c30c30c3ull;
+  v = (v | (v << 2)) & 0x249249249249ull;
+  return v;
+}
+
+std::uint16_t compactBits(std::uint64_t v) {
+  v &= 0x249249249249ull;
+  v = (v ^ (v >> 2)) & 0x0c30c30c30c3ull;
+  v = (v ^ (v >> 4)) & 0x00f00f00f00full;
+  v = (v ^ (v >> 8)) & 0x0000ff0000ffull;
+  v = (v ^ (v >> 16)) & 0xffffull;
+  return std::uint16_t(v);
+}
+
+// Morton code of the key (x in the lowest bit of each level's triple, as OctoMap's child
+// index), shifted left by one, with the hit flag in bit 0.
+std::uint64_t packUpdate(const octomap::OcTreeKey& key, bool hit) {
+  return ((spreadBits(key[0]) | spreadBits(key[1]) << 1 | spreadBits(key[2]) << 2) << 1) |
+         std::uint64_t(hit);
+}
+
+octomap::OcTreeKey unpackKey(std::uint64_t update) {
+  const std::uint64_t m = update >> 1;
+  return octomap::OcTreeKey(compactBits(m), compactBits(m >> 1), compactBits(m >> 2));
+}
+
+// Sorts by LSD radix over the low bits that differ between the values (one frame's keys span a
+// few metres: 2 or 3 passes); measured cheaper than std::sort for one frame's keys.
+void radixSort(std::vector<std::uint64_t>& v) {
+  if (v.size() < 2) return;
+  std::uint64_t differ = 0;
+  for (const std::uint64_t x : v)
+    differ |= x ^ v.front();
+  if (differ == 0) return;
+  const int bits = 64 - std::countl_zero(differ);
+  constexpr int kMaxDigit = 11;
+  const int passes = (bits + kMaxDigit - 1) / kMaxDigit;
+  const int digit = (bits + passes - 1) / passes;
+  const std::uint64_t mask = (std::uint64_t(1) << digit) - 1;
+  std::vector<std::uint64_t> tmp(v.size());
+  std::vector<std::size_t> start(std::size_t(1) << digit);
+  for (int shift = 0; shift < bits; shift += digit) {
+    std::fill(start.begin(), start.end(), 0);
+    for (const std::uint64_t x : v)
+      ++start[(x >> shift) & mask];
+    std::size_t sum = 0;
+    for (std::size_t& s : start)
+      sum += std::exchange(s, sum);
+    for (const std::uint64_t x : v)
+      tmp[start[(x >> shift) & mask]++] = x;
+    v.swap(tmp);
+  }
+}
+
+// OcTree::computeUpdate's keys (no bounding box set on the live map's tree), converting each
+// point as toMapCloud does: every free key of every ray and the endpoint keys of the rays
+// within range, sorted, one per voxel, occupied where any ray ends in it.
+std::vector<std::uint64_t> rayUpdates(const octomap::OcTree& tree,
+                                      const std::vector<Eigen::Vector3f>& pts,
+                                      const core::Pose3& pose, double push,
+                                      const octomap::point3d& origin, double max_range) {
+  checkPose(pose);
+  const Eigen::Matrix3d r = pose.orientation.normalized().toRotationMatrix();
+  std::vector<std::uint64_t> out;
+  octomap::KeyRay ray;
+  // Neighbouring rays cross mostly the same voxels: a small direct-mapped table of the last
+  // keys seen drops most repeats before the sort (dense frames repeat each voxel tens of times).
+  constexpr int kSeenBits = 12;
+  std::vector<std::uint64_t> seen(std::size_t(1) << kSeenBits, ~std::uint64_t(0));
+  const auto add = [&](std::uint64_t u) {
+    std::uint64_t& slot = seen[(u * 0x9e3779b97f4a7c15ull) >> (64 - kSeenBits)];
+    if (slot == u) return;
+    slot = u;
+    out.push_back(u);
+  };
+  const auto addRay = [&](const octomap::point3d& end) {
+    if (!tree.computeRayKeys(origin, end, ray)) return;
+    for (const auto& key : ray)
+      add(packUpdate(key, false));
+  };
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const octomap::point3d p = toMapPoint(pts[i], i, r, pose.position, push);
+    if ((p - origin).norm() <= max_range) {
+      addRay(p);
+      octomap::OcTreeKey key;
+      if (tree.coordToKeyChecked(p, key)) add(packUpdate(key, true));
+    } else {  // clears up to max range, marks nothing
+      const octomap::point3d direction = (p - origin).normalized();
+      addRay(origin + direction * float(max_range));
+    }
+  }
+  radixSort(out);
+  // One per voxel; the last of a run has the hit flag if any has (occupied wins over free).
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (n > 0 && (out[n - 1] >> 1) == (out[i] >> 1)) {
+      out[n - 1] = out[i];
+    } else {
+      out[n++] = out[i];
+    }
+  }
+  out.resize(n);
+  return out;
+}
+
+// Applies sorted unique packed updates as updateNode(key, hit, lazy_eval = false) would, one
+// after the other, and classifies every voxel before and after (unknown / free / occupied; the
+// new log-odds predicted as OctoMap computes it: add, then clamp). Change detection is not
+// recorded (the live map's tree never enables it).
+class BatchUpdate {
+ public:
+  explicit BatchUpdate(octomap::OcTree& tree)
+      : tree_(tree),
+        depth_(tree.getTreeDepth()),
+        thres_(tree.getOccupancyThresLog()),
+        lo_(tree.getClampingThresMinLog()),
+        hi_(tree.getClampingThresMaxLog()),
+        hit_log_(tree.getProbHitLog()),
+        miss_log_(tree.getProbMissLog()),
+        half_(0.5 * tree.getResolution()) {}
+
+  void apply(const std::vector<std::uint64_t>& updates) {
+    if (updates.empty()) return;
+    const std::uint64_t* b = updates.data();
+    const std::uint64_t* e = b + updates.size();
+    if (tree_.getRoot() == nullptr) {  // the root is the tree's to create
+      record(*b, false, 0.0f);
+      tree_.updateNode(unpackKey(*b), bool(*b & 1u), false);
+      ++b;
+    }
+    if (b != e) visit(tree_.getRoot(), 0, b, e, false);
+  }
+
+  std::size_t changed = 0;
+  core::Aabb occ_box = emptyBox(), any_box = emptyBox();
+
+ private:
+  float delta(std::uint64_t u) const { return (u & 1u) ? hit_log_ : miss_log_; }
+  // updateNode's early abort: the node is at the bound the update pushes towards.
+  bool atBound(float value, float d) const {
+    return (d >= 0 && value >= hi_) || (d <= 0 && value <= lo_);
+  }
+  int classOf(float l) const { return l >= thres_ ? 2 : 1; }
+
+  void record(std::uint64_t u, bool known, float value) {
+    const int before = known ? classOf(value) : 0;
+    const int after = classOf(std::clamp((known ? value : 0.0f) + delta(u), lo_, hi_));
+    if (before == after) return;
+    ++changed;
+    const octomap::point3d c = tree_.keyToCoord(unpackKey(u));
+    const core::Vec3 a(c.x() - half_, c.y() - half_, c.z() - half_);
+    const core::Vec3 b(c.x() + half_, c.y() + half_, c.z() + half_);
+    any_box.min = any_box.min.cwiseMin(a);
+    any_box.max = any_box.max.cwiseMax(b);
+    if ((before == 2) != (after == 2)) {
+      occ_box.min = occ_box.min.cwiseMin(a);
+      occ_box.max = occ_box.max.cwiseMax(b);
+    }
+  }
+
+  // The updates [b, e) all lie below `node` (at `level`, 0 = root); `created`: the node was
+  // created for them. Returns whether any voxel below was written.
+  bool visit(octomap::OcTreeNode* node, unsigned level, const std::uint64_t* b,
+             const std::uint64_t* e, bool created) {
+    if (level == depth_) {  // a voxel: one update
+      const float value = node->getLogOdds();
+      record(*b, !created, value);
+      if (!created && atBound(value, delta(*b))) return false;
+      tree_.updateNodeLogOdds(node, delta(*b));
+      return true;
+    }
+    if (!created && !tree_.nodeHasChildren(node)) {
+      // A pruned node: every voxel below has its value. Expanded only if one is written.
+      const float value = node->getLogOdds();
+      if (std::all_of(b, e, [&](std::uint64_t u) { return atBound(value, delta(u)); })) {
+        for (const std::uint64_t* u = b; u != e; ++u)
+          record(*u, true, value);
+        return false;
+      }
+      tree_.expandNode(node);
+    }
+    const unsigned shift = 3 * (depth_ - 1 - level) + 1;
+    bool written = false;
+    for (const std::uint64_t* first = b; first != e;) {
+      const unsigned child = unsigned(*first >> shift) & 7u;
+      const std::uint64_t* last = first + 1;
+      while (last != e && (unsigned(*last >> shift) & 7u) == child)
+        ++last;
+      const bool exists = tree_.nodeChildExists(node, child);
+      octomap::OcTreeNode* c =
+          exists ? tree_.getNodeChild(node, child) : tree_.createNodeChild(node, child);
+      written = visit(c, level + 1, first, last, !exists) || written;
+      first = last;
+    }
+    if (written && !tree_.pruneNode(node)) node->updateOccupancyChildren();
+    return written;
+  }
+
+  octomap::OcTree& tree_;
+  const unsigned depth_;
+  const float thres_, lo_, hi_, hit_log_, miss_log_;
+  const double half_;
+};
 
 }  // namespace
 
@@ -140,58 +374,39 @@ void LiveMap::notify(const core::Aabb& region) {
 LiveMapUpdate LiveMap::integrateDepthFrame(const std::vector<Eigen::Vector3f>& points_in_camera,
                                            const core::Pose3& camera_in_map, double max_range_m) {
   checkRange(max_range_m);
-  const octomap::Pointcloud cloud =
-      toMapCloud(points_in_camera, camera_in_map, params_.endpoint_push);
-  last_max_range_ = max_range_m;
   octomap::OcTree& tree = maps_.occupancy.tree();
-  octomap::KeySet free_cells, occupied_cells;
   const octomap::point3d origin = toOcto(camera_in_map.position);
+  std::vector<std::uint64_t> updates;
   if (params_.discretize) {
+    const octomap::Pointcloud cloud =
+        toMapCloud(points_in_camera, camera_in_map, params_.endpoint_push);
+    octomap::KeySet free_cells, occupied_cells;
     tree.computeDiscreteUpdate(cloud, origin, free_cells, occupied_cells, max_range_m);
+    updates.reserve(free_cells.size() + occupied_cells.size());
+    for (const auto& key : free_cells)
+      updates.push_back(packUpdate(key, false));
+    for (const auto& key : occupied_cells)
+      updates.push_back(packUpdate(key, true));
+    std::sort(updates.begin(), updates.end());  // the sets are disjoint: no duplicates
   } else {
-    tree.computeUpdate(cloud, origin, free_cells, occupied_cells, max_range_m);
+    updates = rayUpdates(tree, points_in_camera, camera_in_map, params_.endpoint_push, origin,
+                         max_range_m);
   }
-  // Same updates as OcTree::insertPointCloud, classifying each key before and after (the new
-  // log-odds is predicted as OctoMap computes it: add, then clamp) to find what changed.
-  const float thres = tree.getOccupancyThresLog();
-  const float lo = tree.getClampingThresMinLog(), hi = tree.getClampingThresMaxLog();
-  const double half = 0.5 * tree.getResolution();
-  core::Aabb occ_box = emptyBox(), any_box = emptyBox();
+  last_max_range_ = max_range_m;
   LiveMapUpdate out;
-  out.points = cloud.size();
-  const auto apply = [&](const octomap::OcTreeKey& key, bool hit) {
-    const octomap::OcTreeNode* n = tree.search(key);
-    const int before = n ? (n->getLogOdds() >= thres ? 2 : 1) : 0;
-    const float l = std::clamp(
-        (n ? n->getLogOdds() : 0.0f) + (hit ? tree.getProbHitLog() : tree.getProbMissLog()), lo,
-        hi);
-    const int after = l >= thres ? 2 : 1;
-    tree.updateNode(key, hit, false);
-    ++out.voxels_updated;
-    if (before == after) return;
-    ++out.voxels_changed;
-    const octomap::point3d c = tree.keyToCoord(key);
-    const core::Vec3 a(c.x() - half, c.y() - half, c.z() - half);
-    const core::Vec3 b(c.x() + half, c.y() + half, c.z() + half);
-    any_box.min = any_box.min.cwiseMin(a);
-    any_box.max = any_box.max.cwiseMax(b);
-    if ((before == 2) != (after == 2)) {
-      occ_box.min = occ_box.min.cwiseMin(a);
-      occ_box.max = occ_box.max.cwiseMax(b);
-    }
-  };
-  for (const auto& key : free_cells)
-    apply(key, false);
-  for (const auto& key : occupied_cells)
-    apply(key, true);
+  out.points = points_in_camera.size();
+  BatchUpdate batch(tree);
+  batch.apply(updates);
+  out.voxels_updated = updates.size();
+  out.voxels_changed = batch.changed;
   if (out.voxels_changed == 0) return out;
-  pending_any_.min = pending_any_.min.cwiseMin(any_box.min);
-  pending_any_.max = pending_any_.max.cwiseMax(any_box.max);
-  if (!isEmpty(occ_box)) {
-    pending_occ_.min = pending_occ_.min.cwiseMin(occ_box.min);
-    pending_occ_.max = pending_occ_.max.cwiseMax(occ_box.max);
+  pending_any_.min = pending_any_.min.cwiseMin(batch.any_box.min);
+  pending_any_.max = pending_any_.max.cwiseMax(batch.any_box.max);
+  if (!isEmpty(batch.occ_box)) {
+    pending_occ_.min = pending_occ_.min.cwiseMin(batch.occ_box.min);
+    pending_occ_.max = pending_occ_.max.cwiseMax(batch.occ_box.max);
   }
-  out.region = any_box;
+  out.region = batch.any_box;
   return out;
 }
 

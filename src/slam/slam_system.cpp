@@ -34,6 +34,8 @@ const char* toString(TrackingStatus s) {
       return "lost";
     case TrackingStatus::kRelocalized:
       return "relocalized";
+    case TrackingStatus::kBridged:
+      return "bridged";
   }
   return "?";
 }
@@ -64,6 +66,17 @@ std::optional<core::Pose3> SlamSystem::predictPose(double stamp_s) const {
     }
   }
   return pred;
+}
+
+std::optional<core::Pose3> SlamSystem::predictFromAnchor(double stamp_s) const {
+  if (!params_.use_gyro) return std::nullopt;
+  const auto rb = imu_.rotationBetween(anchor_.stamp_s, stamp_s);
+  if (!rb) return std::nullopt;
+  const core::Pose3 cam_in_body = camera_.body_to_camera;
+  core::Pose3 body = anchor_.camera_pose * cam_in_body.inverse();
+  body.position += anchor_.body_velocity * (stamp_s - anchor_.stamp_s);
+  body.orientation = (body.orientation * *rb).normalized();
+  return body * cam_in_body;
 }
 
 std::vector<MapPointView> SlamSystem::localMap() const {
@@ -303,15 +316,48 @@ FrameResult SlamSystem::track(const RgbdInput& frame) {
       relocalized = r.has_value();
     }
   }
+  bool bridged = false;
+  std::optional<core::Pose3> bridge_pose;
+  if (!r && textured && has_depth && ever_tracked_ && params_.bridge_max_s > 0.0 &&
+      frame.stamp_s - anchor_.stamp_s <= params_.bridge_max_s &&
+      anchor_.body_velocity.norm() <= params_.bridge_max_speed_mps) {
+    bridge_pose = predictFromAnchor(frame.stamp_s);
+  }
+  if (bridge_pose) {
+    RefineResult b;
+    b.ok = true;
+    b.camera_pose = *bridge_pose;
+    b.inliers = static_cast<int>(f.withDepth());
+    b.covariance = Matrix6d::Identity() * (params_.bridge_sigma_m * params_.bridge_sigma_m);
+    r = b;
+    bridged = true;
+    relocalized = false;
+    ++stats_.bridges;
+  }
   if (!r) return lostFrame(out, t0);
   if (relocalized) ++stats_.relocalizations;
-  out.status = relocalized ? TrackingStatus::kRelocalized : TrackingStatus::kTracking;
+  out.status = bridged       ? TrackingStatus::kBridged
+               : relocalized ? TrackingStatus::kRelocalized
+                             : TrackingStatus::kTracking;
   const double dt = frame.stamp_s - last_stamp_;
   if (!lost_ && ever_tracked_ && dt > 1e-6) {
     velocity_ = (r->camera_pose.position - last_pose_.position) / dt;
   } else {
     velocity_.setZero();
+    body_history_.clear();
   }
+  {
+    const core::Vec3 body = (r->camera_pose * camera_.body_to_camera.inverse()).position;
+    body_history_.emplace_back(frame.stamp_s, body);
+    while (body_history_.size() > 2 && body_history_[1].first <= frame.stamp_s - 0.5)
+      body_history_.pop_front();
+    const auto& [t_old, p_old] = body_history_.front();
+    body_velocity_ = frame.stamp_s - t_old > 1e-6
+                         ? core::Vec3((body - p_old) / (frame.stamp_s - t_old))
+                         : core::Vec3::Zero();
+  }
+  if (r->inliers >= params_.bridge_anchor_min_inliers && !bridged)
+    anchor_ = {frame.stamp_s, r->camera_pose, body_velocity_};
   lost_ = false;
   ever_tracked_ = true;
   last_stamp_ = frame.stamp_s;
@@ -328,7 +374,7 @@ FrameResult SlamSystem::track(const RgbdInput& frame) {
     std::erase_if(loop_neighbours_, [&](int k) { return votes[static_cast<std::size_t>(k)] == 0; });
   }
   if (has_depth &&
-      (keyframes_.empty() || needKeyframe(r->camera_pose, r->inliers) || relocalized)) {
+      (keyframes_.empty() || needKeyframe(r->camera_pose, r->inliers) || relocalized || bridged)) {
     const auto tb = std::chrono::steady_clock::now();
     addKeyframe(std::move(f), frame, *r, votes, out);
     ref = static_cast<int>(keyframes_.size()) - 1;
@@ -373,6 +419,9 @@ void SlamSystem::addKeyframe(FrameFeatures f, const RgbdInput& frame, const Refi
   const Keyframe& newest = keyframes_.back();
   last_pose_ = newest.pose;
   velocity_ = closure->correction.orientation * velocity_;
+  body_velocity_ = closure->correction.orientation * body_velocity_;
+  body_history_.clear();
+  anchor_ = {};  // its pose is in the map before the correction
   loop_neighbours_ = closure->neighbours;
   ++stats_.loop_closures;
   out.loop_closed = true;

@@ -17,6 +17,7 @@
 // Single-threaded and deterministic: the same frames give the same poses.
 
 #include <chrono>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -70,6 +71,18 @@ struct SlamParams {
   double loop_proximity_rad = 0.5;
   int loop_min_inliers = 40;
   int relocalization_min_inliers = 30;
+  /// Dead-reckoning bridge: a frame that neither tracks nor relocalizes, within bridge_max_s of
+  /// the last tracked frame, while the camera moved slower than bridge_max_speed_mps, gets the
+  /// predicted pose and founds a keyframe (it needs depth): a robot turning in place towards
+  /// a close, plain wall — or into a view never mapped, which no relocalization can find —
+  /// keeps a pose. The gyro makes the rotation good; the translation error is at most
+  /// speed x time (0.1 m at the defaults). 0 s: off.
+  double bridge_max_s = 1.0;
+  double bridge_max_speed_mps = 0.1;
+  double bridge_sigma_m = 0.05;  ///< position sigma given to a bridged pose
+  /// The bridge starts from the newest frame with at least this many inliers (the last frames
+  /// before a loss have few and can be off by degrees, which then turns the whole new map).
+  int bridge_anchor_min_inliers = 60;
   /// Within this long after the last tracked frame, relocalization first searches around the
   /// last pose rotated by the gyro, within this radius.
   double relocalization_prior_s = 5.0;
@@ -84,7 +97,10 @@ struct SlamParams {
   double gravity_mps2 = 9.80665;
 };
 
-enum class TrackingStatus { kTracking, kLost, kRelocalized };
+/// kBridged: tracking failed but the loss is short and the robot was nearly still (turning in
+/// place, hovering), so the pose is the prediction (last pose, gyro rotation, last velocity)
+/// and the frame founds a keyframe there (SlamParams::bridge_*).
+enum class TrackingStatus { kTracking, kLost, kRelocalized, kBridged };
 const char* toString(TrackingStatus s);
 
 struct FrameResult {
@@ -109,6 +125,7 @@ struct SlamStats {
   int tracked_frames = 0;
   int tracking_losses = 0;  ///< transitions from tracked to lost
   int relocalizations = 0;
+  int bridges = 0;  ///< frames given the predicted pose (kBridged)
   int loop_closures = 0;
   int keyframes = 0;
   double frontend_ms_total = 0.0;
@@ -166,6 +183,10 @@ class SlamSystem {
                                                int min_inliers) const;
   bool needKeyframe(const core::Pose3& pose, int inliers) const;
   FrameResult lostFrame(FrameResult& out, std::chrono::steady_clock::time_point t0);
+  /// Camera pose at stamp_s from the anchor's body: its position + its body velocity x time, its
+  /// orientation rotated by the gyro since.
+  /// nullopt without gyro samples over the interval.
+  std::optional<core::Pose3> predictFromAnchor(double stamp_s) const;
   void addKeyframe(FrameFeatures f, const RgbdInput& frame, const RefineResult& r,
                    const std::vector<int>& votes, FrameResult& out);
   std::vector<StampedPose> keyframePoses() const;
@@ -194,7 +215,18 @@ class SlamSystem {
   double last_stamp_ = 0.0;
   core::Pose3 last_pose_;
   core::Vec3 velocity_ = core::Vec3::Zero();  ///< camera, map frame, m/s
-  int keyframe_inliers_ = 0;                  ///< inliers when the newest keyframe was made
+  /// Body origin, map frame, m/s: turning in place moves the camera (mounted off the body
+  /// origin) but not the body, which is what the dead-reckoning bridge extrapolates.
+  /// Averaged over the last ~0.5 s of tracked frames: the last pair alone is noisy exactly when
+  /// tracking degrades before a loss.
+  core::Vec3 body_velocity_ = core::Vec3::Zero();
+  std::deque<std::pair<double, core::Vec3>> body_history_;  ///< (stamp, body position)
+  struct Anchor {
+    double stamp_s = -1e18;
+    core::Pose3 camera_pose;
+    core::Vec3 body_velocity = core::Vec3::Zero();
+  } anchor_;                  ///< newest confident pose (bridge_anchor_min_inliers)
+  int keyframe_inliers_ = 0;  ///< inliers when the newest keyframe was made
 };
 
 }  // namespace morphnav::slam

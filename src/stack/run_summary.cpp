@@ -55,6 +55,7 @@ nlohmann::json summaryJson(const RunResult& r) {
                    {"tracked_frames", st.tracked_frames},
                    {"tracking_losses", st.tracking_losses},
                    {"relocalizations", st.relocalizations},
+                   {"bridged_frames", st.bridges},
                    {"loop_closures", st.loop_closures},
                    {"keyframes", st.keyframes},
                    {"error_rmse_m", r.slam->rmse_m},

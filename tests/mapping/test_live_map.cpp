@@ -347,6 +347,168 @@ TEST(LiveMap, ReanchorRebuildsFromKeyframes) {
   EXPECT_EQ(cm.cost(mx, my), kLethalObstacle);
 }
 
+// The points of a frame in the map frame as LiveMap inserts them: each endpoint moved
+// `push` further along its ray.
+octomap::Pointcloud pushedCloud(const std::vector<Eigen::Vector3f>& pts, const core::Pose3& pose,
+                                double push) {
+  const Eigen::Matrix3d r = pose.orientation.normalized().toRotationMatrix();
+  octomap::Pointcloud cloud;
+  for (const auto& q : pts) {
+    const Vec3 ray = r * q.cast<double>();
+    const double len = ray.norm();
+    const Vec3 p = pose.position + (len > 0.0 ? ray * (1.0 + push / len) : ray);
+    cloud.push_back(float(p.x()), float(p.y()), float(p.z()));
+  }
+  return cloud;
+}
+
+int voxelClass(const octomap::OcTree& tree, const octomap::OcTreeKey& key) {
+  const octomap::OcTreeNode* n = tree.search(key);
+  return n ? (tree.isNodeOccupied(n) ? 2 : 1) : 0;
+}
+
+// Every voxel known to `a` (pruned leaves expanded to full depth) has the same log-odds in `b`,
+// and `b` knows as many voxels. Returns the number of voxels.
+std::size_t expectSameVoxels(const octomap::OcTree& a, const octomap::OcTree& b) {
+  const auto count = [](const octomap::OcTree& t) {
+    std::size_t n = 0;
+    for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it)
+      n += std::size_t(1) << (3 * (t.getTreeDepth() - it.getDepth()));
+    return n;
+  };
+  std::size_t voxels = 0, diff = 0;
+  for (auto it = a.begin_leafs(), end = a.end_leafs(); it != end; ++it) {
+    const int span = 1 << (a.getTreeDepth() - it.getDepth());
+    const octomap::OcTreeKey corner = it.getIndexKey();
+    for (int i = 0; i < span; ++i) {
+      for (int j = 0; j < span; ++j) {
+        for (int k = 0; k < span; ++k) {
+          const octomap::OcTreeKey key(corner[0] + i, corner[1] + j, corner[2] + k);
+          const octomap::OcTreeNode* n = b.search(key);
+          ++voxels;
+          diff += !n || n->getLogOdds() != it->getLogOdds();
+        }
+      }
+    }
+  }
+  EXPECT_EQ(diff, 0u) << "of " << voxels << " voxels";
+  EXPECT_EQ(count(b), voxels);
+  return voxels;
+}
+
+// Same nodes in depth-first order: keys, depths, log-odds (inner nodes too) and leaf flags,
+// so the same pruning.
+void expectSameTree(const octomap::OcTree& a, const octomap::OcTree& b) {
+  ASSERT_EQ(a.size(), b.size());
+  std::size_t diff = 0;
+  auto ia = a.begin_tree(), ib = b.begin_tree();
+  for (; ia != a.end_tree() && ib != b.end_tree(); ++ia, ++ib) {
+    diff += ia.getKey() != ib.getKey() || ia.getDepth() != ib.getDepth() ||
+            ia.isLeaf() != ib.isLeaf() || ia->getLogOdds() != ib->getLogOdds();
+  }
+  EXPECT_TRUE(ia == a.end_tree() && ib == b.end_tree());
+  EXPECT_EQ(diff, 0u) << "of " << a.size() << " nodes";
+}
+
+TEST(LiveMap, InsertionEqualsOctomapInsertPointCloud) {
+  // Frames that exercise every case of OctoMap's insertion: rays beyond the range (clear up to
+  // it, mark nothing), voxels both crossed and hit (occupied wins), frames seen again (voxels
+  // at the clamping bounds: updateNode's early abort), pruned nodes expanded by later frames,
+  // an obstacle seen, then seen removed (occupied -> free), and the first frame into an empty
+  // tree. The tree must equal OctoMap's insertPointCloud of the same points, and the changed
+  // voxels must be those whose class OctoMap's update changed.
+  constexpr double kShortRange = 3.0;
+  std::vector<world::Solid> with = baseSolids();
+  with.push_back(world::Solid::box({2.5, -1.0, 0.4}, {0.4, 0.4, 0.8}));
+  const world::World before(kBounds, 0.0, with), after(kBounds, 0.0, baseSolids());
+  std::vector<std::pair<const world::World*, core::Pose3>> frames;
+  for (const auto& p : poses())
+    frames.emplace_back(&before, p);
+  const core::Pose3 look = cameraPose({0, 0, 0.5}, -0.3, 0.3);
+  for (int i = 0; i < 3; ++i)
+    frames.emplace_back(&before, look);
+  for (int i = 0; i < 6; ++i)
+    frames.emplace_back(&after, i % 2 ? look : poses()[i % 5]);
+  for (const bool discretize : {false, true}) {
+    SCOPED_TRACE(discretize ? "discretized" : "every ray");
+    LiveMapParams params = LiveMapParams::fromScenario(scenarioOf(with));
+    params.distance_field = false;
+    params.surfaces = false;
+    params.discretize = discretize;
+    LiveMap live(params);
+    octomap::OcTree ref(params.costmap.resolution);
+    std::size_t beyond = 0, crossed_hits = 0, aborted = 0, changed_total = 0, freed = 0;
+    for (const auto& [w, pose] : frames) {
+      const std::vector<Eigen::Vector3f> pts = renderFrame(*w, pose, 8, kShortRange);
+      const octomap::Pointcloud cloud = pushedCloud(pts, pose, params.endpoint_push);
+      const octomap::point3d origin(float(pose.position.x()), float(pose.position.y()),
+                                    float(pose.position.z()));
+      for (std::size_t i = 0; i < cloud.size(); ++i)
+        beyond += (cloud[i] - origin).norm() > kShortRange;
+      // OctoMap's own key sets, and the class of each of their voxels before and after its
+      // own insertion.
+      octomap::KeySet free_cells, occupied_cells;
+      if (discretize) {
+        ref.computeDiscreteUpdate(cloud, origin, free_cells, occupied_cells, kShortRange);
+      } else {
+        ref.computeUpdate(cloud, origin, free_cells, occupied_cells, kShortRange);
+        octomap::KeyRay ray;
+        for (std::size_t i = 0; i < cloud.size(); ++i) {
+          if ((cloud[i] - origin).norm() > kShortRange) continue;
+          if (!ref.computeRayKeys(origin, cloud[i], ray)) continue;
+          for (const auto& key : ray)
+            crossed_hits += occupied_cells.count(key);
+        }
+      }
+      std::vector<std::pair<octomap::OcTreeKey, int>> classes;
+      for (const octomap::KeySet* set : {&free_cells, &occupied_cells}) {
+        for (const auto& key : *set) {
+          classes.emplace_back(key, voxelClass(ref, key));
+          const octomap::OcTreeNode* n = ref.search(key);
+          aborted += n && (n->getLogOdds() == ref.getClampingThresMinLog() ||
+                           n->getLogOdds() == ref.getClampingThresMaxLog());
+        }
+      }
+      ref.insertPointCloud(cloud, origin, kShortRange, false, discretize);
+      std::size_t changed = 0;
+      core::Aabb box{Vec3::Constant(INFINITY), Vec3::Constant(-INFINITY)};
+      const double half = 0.5 * ref.getResolution();
+      for (const auto& [key, cls] : classes) {
+        const int now = voxelClass(ref, key);
+        if (now == cls) continue;
+        ++changed;
+        freed += cls == 2 && now == 1;
+        const octomap::point3d c = ref.keyToCoord(key);
+        box.min = box.min.cwiseMin(Vec3(c.x() - half, c.y() - half, c.z() - half));
+        box.max = box.max.cwiseMax(Vec3(c.x() + half, c.y() + half, c.z() + half));
+      }
+      const LiveMapUpdate u = live.integrateDepthFrame(pts, pose, kShortRange);
+      EXPECT_EQ(u.points, pts.size());
+      EXPECT_EQ(u.voxels_updated, classes.size());
+      EXPECT_EQ(u.voxels_changed, changed);
+      if (changed > 0) {
+        EXPECT_EQ(u.region.min, box.min);
+        EXPECT_EQ(u.region.max, box.max);
+      }
+      changed_total += changed;
+      expectSameTree(live.maps().occupancy.tree(), ref);
+    }
+    EXPECT_GT(expectSameVoxels(live.maps().occupancy.tree(), ref), 100000u);
+    expectSameVoxels(ref, live.maps().occupancy.tree());
+    std::size_t pruned = 0;
+    for (auto it = ref.begin_leafs(), end = ref.end_leafs(); it != end; ++it)
+      pruned += it.getDepth() < ref.getTreeDepth();
+    EXPECT_GT(pruned, 100u);
+    EXPECT_GT(beyond, 1000u);
+    EXPECT_GT(aborted, 1000u);
+    EXPECT_GT(changed_total, 10000u);
+    if (!discretize) {
+      EXPECT_GT(crossed_hits, 0u);
+    }
+    EXPECT_GT(freed, 10u);  // occupied voxels of the removed box seen free
+  }
+}
+
 TEST(LiveMap, RejectsBadInput) {
   const world::Scenario sc = scenarioOf(baseSolids());
   LiveMap live(sc);

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/core.hpp>
+
 #include "slam/slam_system.hpp"
 #include "slam/trajectory_eval.hpp"
 #include "slam_sequence.hpp"
@@ -100,6 +102,53 @@ TEST(SlamSystem, BlankViewIsLostAtOnceAndRelocalizesAfterwards) {
   EXPECT_LT(first_back - static_cast<int>(blank1), 3);
   EXPECT_EQ(slam.stats().tracking_losses, 1);
   EXPECT_EQ(slam.stats().relocalizations, 1);
+}
+
+TEST(SlamSystem, ShortLossWhileTurningInPlaceIsBridgedByTheGyro) {
+  const auto params = testing::testCameraParams(320, 240);
+  // Turning on the spot at 0.6 rad/s; three frames whose image matches nothing (mirrored: the
+  // corners are there, with depth, but no landmark agrees) cannot track or relocalize.
+  const BodyPath path = [](double t) {
+    return core::Pose3::fromXyzYaw(-3.0, -3.0, 0.0, 0.785 + 0.6 * t);
+  };
+  auto seq = testing::renderSequence(castArena(), params, path, 5.0, 15.0);
+  const auto imu = testing::imuFor(path, 5.0, 200.0);
+  const std::size_t bad0 = 30, bad1 = 33;
+  for (std::size_t i = bad0; i < bad1; ++i)
+    cv::flip(seq[i].input.gray.clone(), seq[i].input.gray, 1);
+  const auto run = [&](const SlamParams& p) {
+    SlamSystem slam(testing::cameraModelFor(params), p, path(0.0));
+    std::vector<FrameResult> out;
+    std::size_t k = 0;
+    for (const auto& f : seq) {
+      while (k < imu.size() && imu[k].stamp_s <= f.input.stamp_s)
+        slam.addImu(imu[k++]);
+      out.push_back(slam.track(f.input));
+    }
+    return std::make_pair(std::move(out), slam.stats());
+  };
+  const auto [with, with_stats] = run({});
+  int bridged = 0;
+  for (std::size_t i = 0; i < with.size(); ++i) {
+    ASSERT_TRUE(with[i].tracked()) << "lost at frame " << i;
+    if (with[i].status != TrackingStatus::kBridged) continue;
+    ++bridged;
+    EXPECT_GE(i, bad0);
+    EXPECT_LT(i, bad1);
+    // The gyro's rotation from the anchor, the body still: close to the truth.
+    const core::Pose3 err = seq[i].camera_truth.inverse() * with[i].camera_pose;
+    EXPECT_LT(err.position.norm(), 0.03) << i;
+    EXPECT_LT(Eigen::AngleAxisd(err.orientation).angle(), 0.02) << i;
+  }
+  EXPECT_GE(bridged, 1);
+  EXPECT_EQ(with_stats.bridges, bridged);
+  EXPECT_EQ(with_stats.tracking_losses, 0);
+  // Off: the same frames are lost.
+  SlamParams off;
+  off.bridge_max_s = 0.0;
+  const auto [without, without_stats] = run(off);
+  EXPECT_GE(without_stats.tracking_losses, 1);
+  EXPECT_EQ(without_stats.bridges, 0);
 }
 
 TEST(SlamSystem, RevisitIsALoopClosureThatLowersTheError) {
