@@ -124,6 +124,16 @@ std::optional<RgbdFrame> Simulation::takeFrame() {
   return out;
 }
 
+void Simulation::addSolid(const world::Solid& solid) {
+  std::vector<world::Solid> solids = world_.solids();
+  solids.push_back(solid);
+  world::World changed(world_.bounds(), world_.groundHeight(), std::move(solids));
+  const double yaw = vehicle_->pose().yaw();
+  if (changed.boxCollides(vehicle_->collisionCenter(), vehicle_->collisionHalfExtents(), yaw))
+    throw std::invalid_argument("Simulation::addSolid: the new solid intersects the vehicle");
+  world_ = std::move(changed);
+}
+
 RgbdFrame Simulation::renderFrame() {
   return camera_->render(world_, vehicle_->pose(), clock_.nowNs());
 }

@@ -65,6 +65,10 @@ class Simulation {
   Vehicle& vehicle() { return *vehicle_; }
   const Vehicle& vehicle() const { return *vehicle_; }
   const world::World& world() const { return world_; }
+  /// Places a new solid in the world now (a world that changes during a mission: collisions,
+  /// the camera and the ground contact see it from the next step). It must not intersect the
+  /// vehicle; throws std::invalid_argument if it does.
+  void addSolid(const world::Solid& solid);
   const SimParams& params() const { return params_; }
   core::Pose3 groundTruthPose() const { return vehicle_->pose(); }
 

@@ -129,6 +129,13 @@ enum class Perception {
   kSlam,   ///< the SLAM on the simulated D455 + IMU, at the camera's rate
 };
 
+/// A solid that appears in the simulated world at a time (a world that changes under the
+/// robot's plan). Neither map source is told: only the camera can see it (--map online).
+struct WorldChange {
+  double at_s = 0.0;
+  world::Solid solid;
+};
+
 struct RunOptions {
   Policy policy = Policy::kGroundFirst;
   Perception perception = Perception::kTruth;
@@ -137,6 +144,7 @@ struct RunOptions {
   int camera_width = 0, camera_height = 0;  ///< kSlam: 0 = the profile's
   std::uint64_t seed = 1;
   FaultSpec faults;
+  std::vector<WorldChange> world_changes;
   ExecutiveParams executive;
   double localization_sigma_m = 0.0;
   double time_limit_s = 1800.0;  ///< simulated; a mission still running then has failed

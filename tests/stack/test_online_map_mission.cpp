@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <sstream>
 #include <string>
 
 #include "stack/sim_runner.hpp"
@@ -72,6 +74,42 @@ TEST(OnlineMapMission, GroundFirstFliesOnlyAfterItsOwnMapShowsNoGroundPath) {
   ASSERT_EQ(omniscient.outcome, "success");
   EXPECT_LT(std::abs(r.measuredTotal() - omniscient.measuredTotal()),
             0.10 * omniscient.measuredTotal());
+}
+
+TEST(OnlineMapMission, ObstaclePlacedOnThePlannedGroundPathIsSeenAndDrivenAround) {
+  // At t = 3 s a 0.5 x 0.5 x 0.6 m box appears where the planned path to waypoint 1 runs (the
+  // robot passes (-2.87, -0.10) at about t = 8 s when nothing is there), 2.4 m ahead.
+  stack::RunOptions opt = onlineOptions(Policy::kGroundFirst);
+  opt.world_changes.push_back({3.0, world::Solid::box({-2.87, -0.10, 0.3}, {0.5, 0.5, 0.6})});
+  const stack::RunResult r = stack::runSimMission(castArena(), opt);
+  ASSERT_EQ(r.outcome, "success");
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_TRUE(r.sim_failures.empty());
+  // Re-planned on the ground path after the box appeared.
+  int replans_after = 0;
+  for (const auto& t : r.transitions)
+    replans_after += t.time_s > 3.0 && t.time_s < 14.0 && contains(t.reason, "re-planned: ");
+  EXPECT_GE(replans_after, 1);
+  // The robot passed by it: ground truth came within 1.5 m of its centre but no closer than
+  // the box's half size plus the UGV's inscribed radius.
+  double closest = 1e9;
+  std::istringstream csv(r.trajectory_csv);
+  std::string line;
+  std::getline(csv, line);  // header: t_s,x,y,...
+  while (std::getline(csv, line)) {
+    double t = 0, x = 0, y = 0;
+    char c1 = 0, c2 = 0;
+    std::istringstream row(line);
+    if (!(row >> t >> c1 >> x >> c2 >> y)) continue;
+    closest = std::min(closest, std::hypot(x + 2.87, y + 0.10));
+  }
+  EXPECT_LT(closest, 1.5);
+  EXPECT_GT(closest, 0.25 + 0.175);
+  // The box really is on the way: on the given map (which never learns of it) the robot hits it.
+  stack::RunOptions blind;
+  blind.world_changes = opt.world_changes;
+  const stack::RunResult b = stack::runSimMission(castArena(), blind);
+  EXPECT_GT(b.collisions, 0);
 }
 
 TEST(OnlineMapMission, BadOnlineParametersAreRejectedBeforeTheRun) {
