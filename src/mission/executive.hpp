@@ -124,6 +124,9 @@ class Executive {
   void tickDisarming();
   void tickHolding();
   void sendCarrot();
+  /// Top (m) of the known-occupied voxels within the UAS sphere of the route ahead, if any.
+  std::optional<double> obstacleTopAhead() const;
+  bool rerouteOverObstacle(double top_z);
 
   ExecutiveContext ctx_;
   Policy policy_;

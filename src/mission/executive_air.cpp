@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <octomap/OcTree.h>
+
 #include "mission/executive.hpp"
 
 namespace morphnav::mission {
@@ -103,7 +105,93 @@ void Executive::sendCarrot() {
   ctx_.fc->goTo(carrot_path_.back(), std::nullopt);
 }
 
+std::optional<double> Executive::obstacleTopAhead() const {
+  // Occupied voxels (known, not unknown: the paper's flight goes through unexplored air) within
+  // the UAS sphere + margin of the carrot path between the carrot and look-ahead metres on.
+  const double r = profile_.uas.boundingSphereRadius() + params_.flight_obstacle_margin_m;
+  std::vector<std::pair<core::Vec3, core::Vec3>> segs;
+  double s = 0.0, from = std::max(0.0, carrot_s_ - params_.carrot_lookahead_m);
+  const double to = carrot_s_ + params_.flight_check_ahead_m;
+  // The last segment is the descent to the hand-over point above the landing spot, which the
+  // planner chose with its own clearance; a wall next to it is not across the route.
+  for (std::size_t i = 1; i + 1 < carrot_path_.size() && s < to; ++i) {
+    const core::Vec3 a = carrot_path_[i - 1], b = carrot_path_[i];
+    const double len = (b - a).norm();
+    if (s + len > from && len > 1e-9) {
+      const double u0 = std::clamp((from - s) / len, 0.0, 1.0);
+      const double u1 = std::clamp((to - s) / len, 0.0, 1.0);
+      segs.emplace_back(a + u0 * (b - a), a + u1 * (b - a));
+    }
+    s += len;
+  }
+  const auto& tree = ctx_.maps->occupancy.tree();
+  std::optional<double> top;
+  for (const auto& [a, b] : segs) {
+    const core::Vec3 lo = a.cwiseMin(b) - core::Vec3::Constant(r);
+    const core::Vec3 hi = a.cwiseMax(b) + core::Vec3::Constant(r);
+    const octomap::point3d ol(float(lo.x()), float(lo.y()), float(lo.z()));
+    const octomap::point3d oh(float(hi.x()), float(hi.y()), float(hi.z()));
+    for (auto it = tree.begin_leafs_bbx(ol, oh), end = tree.end_leafs_bbx(); it != end; ++it) {
+      if (!tree.isNodeOccupied(*it)) continue;
+      const core::Vec3 c(it.getX(), it.getY(), it.getZ());
+      const core::Vec3 ab = b - a;
+      const double u =
+          ab.squaredNorm() > 1e-12 ? std::clamp((c - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+      if ((a + u * ab - c).norm() > r + 0.5 * it.getSize()) continue;
+      const double z = it.getZ() + 0.5 * it.getSize();
+      top = top ? std::max(*top, z) : z;
+    }
+  }
+  return top;
+}
+
+bool Executive::rerouteOverObstacle(double top_z) {
+  const std::optional<core::Vec3> pos = ctx_.fc->state().position;
+  if (!pos) return false;
+  const double r = profile_.uas.boundingSphereRadius() + params_.flight_obstacle_margin_m;
+  const double z_up = top_z + r + params_.flight_obstacle_margin_m;
+  if (z_up > params_.flight_ceiling_m) return false;
+  // Climb where it is, go on at z_up over the rest of the route, keep the final descent point.
+  std::vector<core::Vec3> path = {*pos, {pos->x(), pos->y(), std::max(pos->z(), z_up)}};
+  double s = 0.0;
+  for (std::size_t i = 1; i < carrot_path_.size(); ++i) {
+    s += (carrot_path_[i] - carrot_path_[i - 1]).norm();
+    if (s <= carrot_s_) continue;
+    core::Vec3 w = carrot_path_[i];
+    if (i + 1 < carrot_path_.size())
+      w.z() = std::max(w.z(), z_up);
+    else
+      path.push_back({w.x(), w.y(), std::max(w.z(), z_up)});  // above the landing point
+    path.push_back(w);
+  }
+  carrot_path_ = path;
+  carrot_s_ = 0.0;
+  carrot_length_ = 0.0;
+  for (std::size_t i = 1; i < carrot_path_.size(); ++i)
+    carrot_length_ += (carrot_path_[i] - carrot_path_[i - 1]).norm();
+  double expected = 0.0;
+  for (std::size_t i = 1; i < carrot_path_.size(); ++i)
+    expected += predictor_.segmentTime(carrot_path_[i - 1], carrot_path_[i]);
+  deadline_ = std::max(deadline_, now() + params_.motion_timeout_factor * expected +
+                                      params_.motion_timeout_margin_s);
+  return true;
+}
+
 void Executive::tickFlying() {
+  if (map_changed_) {
+    // The camera sees ahead in the air too: an obstacle that appeared across the route.
+    map_changed_ = false;
+    if (const auto top = obstacleTopAhead()) {
+      if (rerouteOverObstacle(*top)) {
+        log_.push_back({now(), state_, state_,
+                        "re-planned: obstacle across the flight route (top " +
+                            std::to_string(*top) + " m): climbing over it"});
+      } else {
+        landNow("flight_blocked", "obstacle across the flight route, too high to climb over");
+        return;
+      }
+    }
+  }
   const double dt = now() - carrot_last_s_;
   carrot_last_s_ = now();
   // Advance the carrot at the speed of the segment it is on.

@@ -56,6 +56,12 @@ struct ExecutiveParams {
   double tick_s = 0.1;  ///< control cycle (DWA period)
   // Flight.
   double carrot_lookahead_m = 0.8;   ///< stream the next waypoint when within this distance
+  /// In flight, on each map change: known obstacles within the UAS sphere + margin of the next
+  /// flight_check_ahead_m of the route make the executive climb over them (or land when that
+  /// would pass flight_ceiling_m).
+  double flight_check_ahead_m = 4.0;
+  double flight_obstacle_margin_m = 0.1;
+  double flight_ceiling_m = 3.5;
   double arrival_xy_m = 0.2;         ///< final air waypoint: horizontal tolerance
   double arrival_z_m = 0.2;          ///< final air waypoint: vertical tolerance
   double arrival_speed_mps = 0.25;   ///< and slower than this

@@ -234,7 +234,7 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
   double energy_mark = 0.0;
   const std::int64_t tick_ns = core::secondsToNs(opt.executive.tick_s);
   std::int64_t next_tick = 0;
-  std::size_t next_change = 0;
+  std::vector<bool> placed(opt.world_changes.size(), false);
   pump();
   exec.start(sc.goals);
   while (!exec.finished() && sim.time() < opt.time_limit_s) {
@@ -243,8 +243,14 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
     if (in_air && !prev_air && !takeoff_s) takeoff_s = sim.time();
     prev_air = in_air;
     const double t = sim.time();
-    while (next_change < opt.world_changes.size() && t >= opt.world_changes[next_change].at_s)
-      sim.addSolid(opt.world_changes[next_change++].solid);
+    for (std::size_t i = 0; i < opt.world_changes.size(); ++i) {
+      const WorldChange& c = opt.world_changes[i];
+      const std::optional<double> zero = c.after_takeoff ? takeoff_s : std::optional<double>(0.0);
+      if (!placed[i] && zero && t >= *zero + c.at_s) {
+        sim.addSolid(c.solid);
+        placed[i] = true;
+      }
+    }
     const auto& f = opt.faults;
     if (f.fc_mute_after_takeoff && takeoff_s && t >= *takeoff_s + *f.fc_mute_after_takeoff)
       fc_sim.faults().mute = true;

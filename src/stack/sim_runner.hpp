@@ -134,6 +134,7 @@ enum class Perception {
 struct WorldChange {
   double at_s = 0.0;
   world::Solid solid;
+  bool after_takeoff = false;  ///< at_s counts from the first take-off (not placed if none)
 };
 
 struct RunOptions {

@@ -112,6 +112,48 @@ TEST(OnlineMapMission, ObstaclePlacedOnThePlannedGroundPathIsSeenAndDrivenAround
   EXPECT_GT(b.collisions, 0);
 }
 
+// A wall across the whole world, the goal behind it: ground-first drives to the wall, finds no
+// ground path in what it has seen, flies. Half a second after take-off a 2.5 m panel appears
+// across the flight line (the straight line at 1.8 m would hit it).
+stack::MissionWorld& wallWorld() {
+  static stack::MissionWorld w([] {
+    world::Scenario sc;
+    sc.name = "wall_then_panel";
+    sc.world = world::World({{-2.0, -3.0, 0.0}, {7.0, 3.0, 4.0}}, 0.0,
+                            {world::Solid::box({2.0, 0.0, 0.5}, {0.1, 6.0, 1.0})});
+    sc.robot = robot::builtinM4Profile();
+    sc.start = core::Pose3::fromXyzYaw(0.0, 0.0, 0.0, 0.0);
+    sc.goals = {{"behind_the_wall", {4.5, 0.0, 0.0}}};
+    return sc;
+  }());
+  return w;
+}
+
+TEST(OnlineMapMission, PanelAppearingAcrossTheFlightIsSeenAndClimbedOver) {
+  stack::RunOptions opt = onlineOptions(Policy::kGroundFirst);
+  const world::Solid panel = world::Solid::box({3.3, 0.0, 1.25}, {0.1, 6.0, 2.5});
+  opt.world_changes.push_back({0.5, panel, true});
+  const stack::RunResult r = stack::runSimMission(wallWorld(), opt);
+  ASSERT_EQ(r.outcome, "success");
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_TRUE(r.sim_failures.empty());
+  const auto climb = std::find_if(r.transitions.begin(), r.transitions.end(), [](const auto& t) {
+    return contains(t.reason, "obstacle across the flight route");
+  });
+  ASSERT_NE(climb, r.transitions.end());
+  EXPECT_EQ(climb->to, State::kFlying);
+  // It climbed for the panel (top 2.5 m), not for the 1 m wall it had already flown over.
+  const auto at = climb->reason.find("(top ");
+  ASSERT_NE(at, std::string::npos);
+  // (voxels of the panel's top come in as the camera sees more of it; measured 2.40 then 2.55).
+  EXPECT_NEAR(std::stod(climb->reason.substr(at + 5)), 2.5, 0.2) << climb->reason;
+  // Blind to it (the given map), the same flight hits the panel.
+  stack::RunOptions blind;
+  blind.world_changes = opt.world_changes;
+  const stack::RunResult b = stack::runSimMission(wallWorld(), blind);
+  EXPECT_GT(b.collisions, 0);
+}
+
 TEST(OnlineMapMission, BadOnlineParametersAreRejectedBeforeTheRun) {
   stack::RunOptions opt = onlineOptions(Policy::kGroundFirst);
   opt.online.stride = 0;
