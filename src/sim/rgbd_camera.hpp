@@ -2,9 +2,16 @@
 // RGB-D camera modelled on the Intel RealSense D455 (the M4's only exteroceptive sensor):
 // pinhole depth + aligned colour, 87 x 58 deg field of view, 0.4-6 m, depth noise
 // sigma = k z^2 (stereo: error grows with the square of the distance), mounted at the front of
-// the body. Rendering casts one ray per pixel against the world, rows split over threads; the
-// noise of a pixel is a hash of (seed, frame, pixel), so the image does not depend on the
-// thread count.
+// the body. Rendering casts one ray per pixel against the world, in 8 x 8 pixel tiles shared out
+// over threads; the noise of a pixel is a hash of (seed, frame, pixel), so the image does not
+// depend on the thread count.
+//
+// The image is exactly what World::raycast() gives per pixel: each tile first drops the solids
+// that provably no ray of the tile reaches (outside the tile's view pyramid or beyond its
+// range, with a margin far above rounding error), then intersects the few that are left with
+// the same arithmetic as World::raycast(); a pixel where two solids are hit at (nearly) the same
+// distance, so that World's traversal order could decide, is cast with World::raycast() itself.
+// tests/sim/test_camera_exact.cpp compares frames against a brute-force reference bit for bit.
 //
 // Frames follow the RealSense / ROS optical convention: camera frame x right, y down, z
 // forward; depth is z (not range) in metres, 0 where there is no valid return.
@@ -55,8 +62,8 @@ class RgbdCamera {
   std::uint64_t framesRendered() const { return next_index_; }
 
  private:
-  void renderRows(const world::World& world, const core::Pose3& cam, RgbdFrame& frame, int v0,
-                  int v1) const;
+  struct FrameJob;  // rgbd_camera.cpp
+  void renderTileRow(const FrameJob& job, int tile_row, RgbdFrame& frame) const;
 
   const CameraParams params_;
   const std::uint64_t seed_;
@@ -64,6 +71,8 @@ class RgbdCamera {
   CameraIntrinsics intrinsics_;
   core::Pose3 mount_;
   std::vector<core::Vec3> rays_;  // unit directions per pixel, optical frame
+  std::vector<double> max_t_;     // per pixel: max_range_m / ray z (the depth limit is on z)
+  double max_ray_length_ = 0.0;   // the largest max_t_
   std::uint64_t next_index_ = 0;
 };
 

@@ -5,7 +5,9 @@
 // per object and Lambert shading.
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "world/world.hpp"
 
@@ -23,6 +25,40 @@ struct TextureParams {
 
 /// Colour of a surface point seen along `view_dir` (unit).
 Rgb shadeHit(const world::RayHit& hit, const TextureParams& params);
+
+/// shadeHit() for the objects of one world, with what depends only on the object (hash prefixes,
+/// base colour, tile sizes) computed once instead of per pixel. Bit-identical to shadeHit()
+/// (tests/sim/test_camera_exact.cpp); ids outside -1 .. object_count-1 go to shadeHit().
+class SurfaceShader {
+ public:
+  SurfaceShader(const TextureParams& params, int object_count);
+
+  /// The tile of the last call, so that neighbouring pixels on one tile skip its hashes (one per
+  /// thread; the result does not depend on it).
+  struct Memo {
+    std::size_t object = static_cast<std::size_t>(-1);
+    std::uint64_t ti = 0, tj = 0, si = 0, sj = 0;
+    double level = 0.0;
+  };
+  Rgb shade(const world::RayHit& hit, Memo& memo) const;
+  Rgb shade(const world::RayHit& hit) const {
+    Memo memo;
+    return shade(hit, memo);
+  }
+
+ private:
+  struct Object {
+    double tile = 0.0, sub = 0.0;  ///< mosaic tile and detail tile edge, m
+    double inv_tile = 0.0, inv_sub = 0.0;
+    std::uint64_t tile_prefix = 0;    ///< first two rounds of hashOf(seed, oid, ti, tj)
+    std::uint64_t detail_prefix = 0;  ///< same for the detail hash
+    std::array<double, 3> base255{};  ///< 255 * base colour
+  };
+  TextureParams params_;
+  int div_ = 1;
+  core::Vec3 light_;
+  std::vector<Object> objects_;  ///< index object_id + 1
+};
 
 /// Background where a ray hits nothing.
 inline constexpr Rgb kSkyColor = {178, 196, 214};

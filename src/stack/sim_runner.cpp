@@ -184,6 +184,13 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
   bool roadmap_stale = false;
 
   double last_vision_s = -1.0;
+  std::uint64_t frames_seen = 0;
+  double total_at_frame = 0.0;
+  const auto onboardTotal = [&] {
+    double t = out.stages.slam_ms + out.stages.roadmap_ms + out.stages.executive_ms;
+    if (online_map) t += online_map->stats().insert_ms + online_map->stats().layers_ms;
+    return t;
+  };
   auto pump = [&] {
     fc_sim.update();
     fc.update();
@@ -214,6 +221,12 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
       } else if (auto f = sim.takeFrame()) {
         online_map->addFrame(*f, f->camera_pose);
       }
+    }
+    if (use_camera && sim.camera().framesRendered() > frames_seen) {
+      frames_seen = sim.camera().framesRendered();
+      const double total = onboardTotal();
+      out.stages.per_frame_ms.push_back(static_cast<float>(total - total_at_frame));
+      total_at_frame = total;
     }
     // The vision pose relay (mavros' vision_pose): every new SLAM pose to the autopilot, with
     // its capture time.

@@ -72,6 +72,9 @@ struct StageTimes {
   double roadmap_ms = 0.0;     ///< MM-PRM build on the empty map + repairs
   double executive_ms = 0.0;   ///< executive ticks (ground and multi-modal planning included)
   int camera_frames = 0;
+  /// Onboard CPU between successive camera frames (all stages), ms: its distribution is what
+  /// has to fit the frame period.
+  std::vector<float> per_frame_ms;
 };
 
 /// The live map at the end of a kOnline run, and what it did.
