@@ -21,6 +21,7 @@ const std::map<std::string, std::vector<bench::BenchResult> (*)()>& suites() {
       {"ground", &bench::runGroundBench},
       {"mmprm", &bench::runMmprmBench},
       {"slam", &bench::runSlamBench},
+      {"stack", &bench::runStackBench},
   };
   return s;
 }

@@ -1,5 +1,7 @@
-// `morphnav demo [--out DIR] [--json]`: the paper's experiment on the built-in cast_arena with
-// both policies, and a comparison table.
+// `morphnav demo [--full-stack] [--out DIR] [--json]`: the paper's experiment on the built-in
+// cast_arena with both policies, and a comparison table. --full-stack: the robot perceives (SLAM
+// on the simulated D455 + IMU, map built online from an empty one) and each run is compared with
+// the omniscient run of the same policy (given map, ground-truth pose).
 
 #include <iostream>
 
@@ -17,17 +19,25 @@ void printRunTable(const stack::RunResult& r, std::ostream& os);
 void registerDemoCommand(CLI::App& app, int& exit_code) {
   auto out = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
+  auto full = std::make_shared<bool>(false);
   auto* cmd = app.add_subcommand("demo", "the paper's experiment (cast_arena), both policies");
   cmd->add_option("--out", *out, "directory for one run directory per policy");
   cmd->add_flag("--json", *json, "print {runs: [...]} on stdout");
-  cmd->callback([out, json, &exit_code] {
+  cmd->add_flag("--full-stack", *full,
+                "SLAM pose and a map built online from the camera, vs the omniscient runs");
+  cmd->callback([out, json, full, &exit_code] {
     exit_code = runGuarded([&] {
       core::RealClock wall;
       stack::MissionWorld world(world::loadBuiltinScenario("cast_arena"));
-      std::vector<stack::RunResult> runs;
+      std::vector<stack::RunResult> runs, omniscient;
       for (auto p : {mission::Policy::kGroundFirst, mission::Policy::kEnergyOptimal}) {
         stack::RunOptions opt;
         opt.policy = p;
+        if (*full) {
+          omniscient.push_back(stack::runSimMission(world, opt));
+          opt.perception = stack::Perception::kSlam;
+          opt.map = stack::MapSource::kOnline;
+        }
         runs.push_back(stack::runSimMission(world, opt));
         if (!out->empty())
           stack::writeRunDirectory(runs.back(), std::string(*out) + "/" + runs.back().policy);
@@ -59,6 +69,21 @@ void registerDemoCommand(CLI::App& app, int& exit_code) {
                fmt(r.sim_time_s, 1), fmt(r.wall_time_s, 2)});
       }
       t.print(std::cout);
+      if (!omniscient.empty()) {
+        Table c({"policy", "full stack", "omniscient", "energy full / omniscient J", "diff %",
+                 "SLAM rmse / max m", "collisions"});
+        for (std::size_t i = 0; i < runs.size(); ++i) {
+          const auto& r = runs[i];
+          const auto& o = omniscient[i];
+          const double m = r.measuredTotal(), mo = o.measuredTotal();
+          c.row({r.policy, r.outcome, o.outcome, fmt(m, 0) + " / " + fmt(mo, 0),
+                 fmt(mo > 0 ? 100.0 * (m - mo) / mo : 0.0, 1),
+                 r.slam ? fmt(r.slam->rmse_m, 3) + " / " + fmt(r.slam->max_m, 3) : "-",
+                 std::to_string(r.collisions)});
+        }
+        std::cout << "\nthe robot perceiving (SLAM + online map) against the omniscient run:\n";
+        c.print(std::cout);
+      }
       if (runs.size() == 2 && runs[0].measuredTotal() > 0)
         std::cout << "energy-optimal uses "
                   << fmt(100.0 * (1.0 - runs[1].measuredTotal() / runs[0].measuredTotal()), 1)

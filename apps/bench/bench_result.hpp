@@ -32,5 +32,7 @@ double wallMs(const std::function<void()>& fn, int repeats = 3);
 
 std::vector<BenchResult> runGroundBench();
 std::vector<BenchResult> runMmprmBench();
+/// The full stack's onboard CPU per camera frame on the demo mission (stack_bench.cpp).
+std::vector<BenchResult> runStackBench();
 
 }  // namespace morphnav::bench
