@@ -4,16 +4,14 @@
 // the localization stops or jumps.
 #include <gtest/gtest.h>
 
+#include "mission_worlds.hpp"
 #include "stack/sim_runner.hpp"
 
 using namespace morphnav;
 
 namespace {
 
-stack::MissionWorld& castArena() {
-  static stack::MissionWorld w(world::loadBuiltinScenario("cast_arena"));
-  return w;
-}
+using morphnav::testing::castArena;
 
 stack::RunResult runWith(const std::string& faults, mission::ExecutiveParams ep = {}) {
   stack::RunOptions opt;

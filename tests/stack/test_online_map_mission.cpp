@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "mission_worlds.hpp"
 #include "stack/sim_runner.hpp"
 
 using namespace morphnav;
@@ -19,10 +20,7 @@ using mission::State;
 
 namespace {
 
-stack::MissionWorld& castArena() {
-  static stack::MissionWorld w(world::loadBuiltinScenario("cast_arena"));
-  return w;
-}
+using morphnav::testing::castArena;
 
 stack::RunOptions onlineOptions(Policy p) {
   stack::RunOptions opt;

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "mission_worlds.hpp"
 #include "stack/sim_runner.hpp"
 
 using namespace morphnav;
@@ -11,10 +12,7 @@ using mission::State;
 
 namespace {
 
-stack::MissionWorld& castArena() {
-  static stack::MissionWorld w(world::loadBuiltinScenario("cast_arena"));
-  return w;
-}
+using morphnav::testing::castArena;
 
 const stack::RunResult& run(Policy p) {
   static std::optional<stack::RunResult> gf, eo;
