@@ -3,7 +3,10 @@
 // on the simulated D455 + IMU, map built online from an empty one) and each run is compared with
 // the omniscient run of the same policy (given map, ground-truth pose).
 
+#include <exception>
 #include <iostream>
+#include <thread>
+#include <vector>
 
 #include "cli_common.hpp"
 #include "commands.hpp"
@@ -29,18 +32,44 @@ void registerDemoCommand(CLI::App& app, int& exit_code) {
     exit_code = runGuarded([&] {
       core::RealClock wall;
       stack::MissionWorld world(world::loadBuiltinScenario("cast_arena"));
-      std::vector<stack::RunResult> runs, omniscient;
-      for (auto p : {mission::Policy::kGroundFirst, mission::Policy::kEnergyOptimal}) {
-        stack::RunOptions opt;
-        opt.policy = p;
+      const std::vector<mission::Policy> policies = {mission::Policy::kGroundFirst,
+                                                     mission::Policy::kEnergyOptimal};
+      std::vector<stack::RunResult> runs(policies.size()), omniscient;
+      std::vector<stack::RunOptions> opts(policies.size());
+      for (std::size_t i = 0; i < policies.size(); ++i) {
+        opts[i].policy = policies[i];
         if (*full) {
-          omniscient.push_back(stack::runSimMission(world, opt));
-          opt.perception = stack::Perception::kSlam;
-          opt.map = stack::MapSource::kOnline;
+          // The omniscient runs first (they also build the shared given-map roadmap).
+          omniscient.push_back(stack::runSimMission(world, opts[i]));
+          opts[i].perception = stack::Perception::kSlam;
+          opts[i].map = stack::MapSource::kOnline;
         }
-        runs.push_back(stack::runSimMission(world, opt));
-        if (!out->empty())
-          stack::writeRunDirectory(runs.back(), std::string(*out) + "/" + runs.back().policy);
+      }
+      if (*full) {
+        // The full-stack missions are independent (own simulator, links, SLAM, live map and
+        // roadmap; the shared world is only read): one thread each.
+        std::vector<std::exception_ptr> errors(policies.size());
+        std::vector<std::thread> threads;
+        for (std::size_t i = 0; i < policies.size(); ++i) {
+          threads.emplace_back([&, i] {
+            try {
+              runs[i] = stack::runSimMission(world, opts[i]);
+            } catch (...) {
+              errors[i] = std::current_exception();
+            }
+          });
+        }
+        for (auto& t : threads)
+          t.join();
+        for (const auto& e : errors)
+          if (e) std::rethrow_exception(e);
+      } else {
+        for (std::size_t i = 0; i < policies.size(); ++i)
+          runs[i] = stack::runSimMission(world, opts[i]);
+      }
+      if (!out->empty()) {
+        for (const auto& r : runs)
+          stack::writeRunDirectory(r, std::string(*out) + "/" + r.policy);
       }
       const double total_wall = wall.now();
       int code = kExitOk;
