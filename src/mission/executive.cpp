@@ -306,6 +306,18 @@ bool Executive::planGroundFirst(std::string& why) {
   const core::Vec3 goal = goal_list_[goal_index_].position;
   const auto cfg = ctx_.base->status().configuration;
   const auto& map = ctx_.maps->costmap.costmap();
+  // A goal above (or below) the surface the map has under it — a platform top not yet seen,
+  // where a live map assumes unknown ground at the ground height — cannot be driven to.
+  const double surface = surfaceHeightUnder(goal);
+  if (std::abs(goal.z() - surface) > params_.goal_surface_tolerance_m) {
+    why = "goal at z " + std::to_string(goal.z()) +
+          " m is not on the drivable surface the map has "
+          "there (z " +
+          std::to_string(surface) + " m): fly";
+    if (cfg != LocomotionMode::kAir) legs_.push_back(Leg::morph(goal, LocomotionMode::kAir));
+    legs_.push_back(flyLegTo(goal));
+    return true;
+  }
   const auto res = astar_.plan(map, pose_->pose.position.head<2>(), goal.head<2>());
   if (res.ok()) {
     if (cfg == LocomotionMode::kAir) {

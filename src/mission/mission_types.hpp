@@ -91,6 +91,10 @@ struct ExecutiveParams {
   /// ground alternative (on a live map: the robot has seen the wall): the policy then decides
   /// (ground-first flies). After this many re-plans of one goal it fails with no_path.
   int max_goal_replans = 20;
+  /// Ground-first: a goal whose height differs from the map's drivable surface under it by more
+  /// than this is not driven to (a platform top the live map has not seen yet is unknown ground
+  /// at the ground height there).
+  double goal_surface_tolerance_m = 0.1;
   /// Energy-optimal on a map with unexplored space: when the roadmap has no plan for the goal,
   /// decide as ground-first does (ground path if the grid planner finds one, else the paper's
   /// fixed-height straight flight) instead of failing. False: fail the goal with no_path.

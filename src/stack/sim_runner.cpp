@@ -82,12 +82,17 @@ OnlineMapReport mapReport(const OnlineMap& om, const mapping::ScenarioMaps& trut
   const auto& live = om.live().maps().costmap.costmap();
   const auto& given = truth.costmap.costmap();
   if (live.sizeX() == given.sizeX() && live.sizeY() == given.sizeY()) {
-    for (std::size_t i = 0; i < given.cellCount(); ++i) {
-      const bool t = given.data()[i] == mapping::kLethalObstacle;
-      const bool l = live.data()[i] == mapping::kLethalObstacle;
-      r.lethal_cells_truth += t;
-      r.lethal_cells_seen += t && l;
-      r.lethal_cells_false += l && given.data()[i] == mapping::kFreeSpace;
+    for (int y = 0; y < given.sizeY(); ++y) {
+      for (int x = 0; x < given.sizeX(); ++x) {
+        const bool t = given.cost(x, y) == mapping::kLethalObstacle;
+        const bool l = live.cost(x, y) == mapping::kLethalObstacle;
+        r.lethal_cells_truth += t;
+        r.lethal_cells_seen += t && l;
+        // Seen cells only: unknown cells next to a known obstacle are lethal by design (the
+        // wall's assumed continuation), not a mapping error.
+        r.lethal_cells_false += l && om.live().maps().costmap.cellKnown(x, y) &&
+                                given.cost(x, y) == mapping::kFreeSpace;
+      }
     }
   }
   return r;

@@ -83,7 +83,7 @@ struct OnlineMapReport {
   int roadmap_rebuilds = 0;  ///< MM-PRM rebuilt on the live map before a plan
   std::size_t occupied_voxels = 0, free_voxels = 0;
   /// Map quality against the scenario's geometry (the given costmap): of its lethal cells, how
-  /// many the live map has lethal too; and live lethal cells that are free in the given map.
+  /// many the live map has lethal too; and seen live lethal cells that are free in the given map.
   std::size_t lethal_cells_truth = 0, lethal_cells_seen = 0, lethal_cells_false = 0;
 };
 
