@@ -238,10 +238,16 @@ bool Executive::checkLocalization() {
     const double dt = std::max(1e-3, est->stamp_s - last_good_->stamp_s);
     const double expected = last_good_->velocity.norm() * dt + 0.05;
     const double jump = (est->pose.position - last_good_->pose.position).norm();
-    if (est->reset_counter != last_good_->reset_counter ||
-        jump > params_.localization_jump_m + expected) {
+    if (jump > params_.localization_jump_m + expected) {
       jumped = true;
       why = "localization jumped " + std::to_string(jump) + " m";
+    } else if (est->reset_counter != last_good_->reset_counter) {
+      // A loop closure or relocalization moved the estimate by a plausible amount: take the
+      // corrected pose and re-check the path against it, as after a map change.
+      log_.push_back({now(), state_, state_,
+                      "localization reset (loop closure / relocalization), corrected by " +
+                          std::to_string(jump) + " m: re-checking the path"});
+      map_changed_ = true;
     }
   }
   if (!lost && !jumped) {

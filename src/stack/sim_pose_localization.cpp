@@ -35,6 +35,10 @@ void FaultyLocalization::update() {
   latest_ = inner_.latest();
   if (latest_ && faults_.jump_at_s && t >= *faults_.jump_at_s)
     latest_->pose.position.x() += faults_.jump_m;
+  if (latest_ && faults_.reset_at_s && t >= *faults_.reset_at_s) {
+    latest_->pose.position.x() += faults_.reset_m;
+    ++latest_->reset_counter;
+  }
 }
 
 }  // namespace morphnav::stack

@@ -33,6 +33,10 @@ struct LocalizationFaults {
   std::optional<double> drop_after_s;  ///< from this time on, no new estimates (lost)
   std::optional<double> jump_at_s;     ///< at this time, the estimate jumps by jump_m (x)
   double jump_m = 1.0;
+  /// At this time the estimate is corrected by reset_m (x) with its reset counter incremented,
+  /// as a SLAM loop closure does.
+  std::optional<double> reset_at_s;
+  double reset_m = 0.05;
 };
 
 class FaultyLocalization final : public robot::Localization {

@@ -163,6 +163,7 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
   LocalizationFaults lf;
   lf.drop_after_s = opt.faults.loc_drop_at;
   lf.jump_at_s = opt.faults.loc_jump_at;
+  lf.reset_at_s = opt.faults.loc_reset_at;
   FaultyLocalization loc(use_slam ? static_cast<robot::Localization&>(*slam_loc) : truth, clock,
                          lf);
 
@@ -364,7 +365,7 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
 
 bool FaultSpec::empty() const {
   return !fc_mute_after_takeoff && !fc_drop_acks_at && !mcu_cut_at && !loc_drop_at &&
-         !loc_drop_after_takeoff && !loc_jump_at && !battery_soc && !jam_joint;
+         !loc_drop_after_takeoff && !loc_jump_at && !loc_reset_at && !battery_soc && !jam_joint;
 }
 
 FaultSpec parseFaultSpec(const std::string& text) {
@@ -403,6 +404,8 @@ FaultSpec parseFaultSpec(const std::string& text) {
         (air ? f.loc_drop_after_takeoff : f.loc_drop_at) = t;
       else if (key == "loc_jump" && !air)
         f.loc_jump_at = t;
+      else if (key == "loc_reset" && !air)
+        f.loc_reset_at = t;
       else
         throw std::invalid_argument("unknown fault '" + item + "'");
     } else if (eq != std::string::npos) {

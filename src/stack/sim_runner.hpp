@@ -33,13 +33,14 @@ struct FaultSpec {
   std::optional<double> mcu_cut_at;             ///< the serial line is cut both ways
   std::optional<double> loc_drop_at;            ///< localization stops updating
   std::optional<double> loc_drop_after_takeoff;
-  std::optional<double> loc_jump_at;  ///< localization jumps by 1 m
-  std::optional<double> battery_soc;  ///< initial state of charge, 0..1
-  std::optional<int> jam_joint;       ///< this joint ignores its targets (morph failure)
+  std::optional<double> loc_jump_at;   ///< localization jumps by 1 m
+  std::optional<double> loc_reset_at;  ///< a 5 cm correction with a reset (a loop closure)
+  std::optional<double> battery_soc;   ///< initial state of charge, 0..1
+  std::optional<int> jam_joint;        ///< this joint ignores its targets (morph failure)
   bool empty() const;
 };
-/// "fc_mute@air+5,mcu_cut@20,loc_drop@10,loc_drop@air+3,loc_jump@12,battery=0.19,jam_joint=0,
-/// fc_drop_acks@30". Throws std::invalid_argument naming the bad item.
+/// "fc_mute@air+5,mcu_cut@20,loc_drop@10,loc_drop@air+3,loc_jump@12,loc_reset@12,battery=0.19,
+/// jam_joint=0,fc_drop_acks@30". Throws std::invalid_argument naming the bad item.
 FaultSpec parseFaultSpec(const std::string& text);
 
 /// Maps and planners of one scenario, shared by the runs of several policies.

@@ -93,6 +93,15 @@ TEST(Failsafes, LocalizationLostOnTheGroundStops) {
   EXPECT_LT(r.final_speed, 0.01);
 }
 
+TEST(Failsafes, SmallLocalizationResetIsAcceptedAndThePathRechecked) {
+  // A loop closure's few-centimetre correction is not a failure: the mission goes on.
+  const auto r = runWith("loc_reset@5");
+  EXPECT_EQ(r.outcome, "success");
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_TRUE(loggedReason(r, "localization reset"));
+  EXPECT_FALSE(loggedReason(r, "localization jumped"));
+}
+
 TEST(Failsafes, LocalizationJumpOnTheGroundStops) {
   const auto r = runWith("loc_jump@5");
   EXPECT_EQ(r.outcome, "aborted:localization_jump");
