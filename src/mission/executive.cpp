@@ -320,8 +320,7 @@ bool Executive::planGroundFirst(std::string& why) {
           " m is not on the drivable surface the map has "
           "there (z " +
           std::to_string(surface) + " m): fly";
-    if (cfg != LocomotionMode::kAir) legs_.push_back(Leg::morph(goal, LocomotionMode::kAir));
-    legs_.push_back(flyLegTo(goal));
+    appendFlightLegs(goal);
     return true;
   }
   const auto res = astar_.plan(map, pose_->pose.position.head<2>(), goal.head<2>());
@@ -336,9 +335,19 @@ bool Executive::planGroundFirst(std::string& why) {
     return true;
   }
   why = "ground planner: " + std::string(planning::gridPlanStatusName(res.status)) + ": fly";
-  if (cfg != LocomotionMode::kAir) legs_.push_back(Leg::morph(goal, LocomotionMode::kAir));
-  legs_.push_back(flyLegTo(goal));
+  appendFlightLegs(goal);
   return true;
+}
+
+void Executive::appendFlightLegs(const core::Vec3& goal) {
+  if (ctx_.base->status().configuration != LocomotionMode::kAir) {
+    const core::Vec3 here = pose_->pose.position;
+    // No spot with room nearby: morph here (the given maps' plans always have room).
+    const core::Vec3 spot = morphSpotNear(here).value_or(here);
+    if ((spot - here).head<2>().norm() > 0.05) legs_.push_back(Leg::drive(spot));
+    legs_.push_back(Leg::morph(spot, LocomotionMode::kAir));
+  }
+  legs_.push_back(flyLegTo(goal));
 }
 
 bool Executive::mapHasUnknown() const {

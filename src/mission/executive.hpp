@@ -107,7 +107,13 @@ class Executive {
   bool planGroundFirst(std::string& why);
   bool planEnergyOptimal(std::string& why);
   Leg flyLegTo(const core::Vec3& goal) const;
-  bool mapHasUnknown() const;  ///< any costmap cell not yet seen (a map being built)
+  bool mapHasUnknown() const;
+  /// Where to morph to the UAS near `here`: here when the costmap has room for the UAS
+  /// configuration, else the nearest cell with room within morph_search_radius_m; nullopt: none.
+  std::optional<core::Vec3> morphSpotNear(const core::Vec3& here) const;
+  /// Legs of the paper's flight from here: (drive to a spot with room, morph,) fly.
+  void appendFlightLegs(
+      const core::Vec3& goal);  ///< any costmap cell not yet seen (a map being built)
   void startNextLeg(const std::string& reason);
   void goalReached();
   // Ground (executive_ground.cpp).

@@ -1,5 +1,9 @@
 // Executive: driving (grid A* + smoothing + ReplanPolicy + DWA) and morphing.
 #include <cmath>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <vector>
 
 #include "core/logging.hpp"
 #include "mission/executive.hpp"
@@ -23,6 +27,50 @@ std::size_t nearestVertex(const std::vector<core::Vec2>& p, const core::Vec2& q)
   return best;
 }
 }  // namespace
+
+std::optional<core::Vec3> Executive::morphSpotNear(const core::Vec3& here) const {
+  // The UAS configuration is wider than the UGV: morphing sweeps its circumscribed circle.
+  const double need = profile_.uas.circumscribedRadius() + params_.morph_clearance_margin_m;
+  const auto& cb = ctx_.maps->costmap;
+  const auto& map = cb.costmap();
+  const auto& dist = cb.obstacleDistance();
+  int sx = 0, sy = 0;
+  if (!map.worldToMap(here.x(), here.y(), sx, sy)) return std::nullopt;
+  if (dist[map.index(sx, sy)] >= need) return here;
+  // Nearest cell (by 8-connected path over cells the robot's centre may occupy) with the room.
+  const int reach = static_cast<int>(std::ceil(params_.morph_search_radius_m / map.resolution()));
+  std::vector<float> cost(map.cellCount(), std::numeric_limits<float>::infinity());
+  using Item = std::pair<float, std::size_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  cost[map.index(sx, sy)] = 0.0f;
+  open.push({0.0f, map.index(sx, sy)});
+  while (!open.empty()) {
+    const auto [c, idx] = open.top();
+    open.pop();
+    if (c > cost[idx]) continue;
+    const int x = static_cast<int>(idx % static_cast<std::size_t>(map.sizeX()));
+    const int y = static_cast<int>(idx / static_cast<std::size_t>(map.sizeX()));
+    if (dist[idx] >= need) {
+      const core::Vec2 w = map.mapToWorld(x, y);
+      return core::Vec3(w.x(), w.y(), here.z());
+    }
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int nx = x + dx, ny = y + dy;
+        if ((dx == 0 && dy == 0) || !map.inBounds(nx, ny)) continue;
+        if (std::abs(nx - sx) > reach || std::abs(ny - sy) > reach) continue;
+        if (map.cost(nx, ny) >= mapping::kInscribedInflatedObstacle) continue;
+        const std::size_t n = map.index(nx, ny);
+        const float nc = c + ((dx != 0 && dy != 0) ? 1.41421356f : 1.0f);
+        if (nc < cost[n]) {
+          cost[n] = nc;
+          open.push({nc, n});
+        }
+      }
+    }
+  }
+  return std::nullopt;
+}
 
 bool Executive::startDriving(const core::Vec3& target, std::string& why) {
   const auto& map = ctx_.maps->costmap.costmap();

@@ -55,7 +55,7 @@ struct GoalReport {
 struct ExecutiveParams {
   double tick_s = 0.1;  ///< control cycle (DWA period)
   // Flight.
-  double carrot_lookahead_m = 0.8;   ///< stream the next waypoint when within this distance
+  double carrot_lookahead_m = 0.8;  ///< stream the next waypoint when within this distance
   /// In flight, on each map change: known obstacles within the UAS sphere + margin of the next
   /// flight_check_ahead_m of the route make the executive climb over them (or land when that
   /// would pass flight_ceiling_m).
@@ -95,6 +95,10 @@ struct ExecutiveParams {
   /// than this is not driven to (a platform top the live map has not seen yet is unknown ground
   /// at the ground height there).
   double goal_surface_tolerance_m = 0.1;
+  /// Morphing to the UAS sweeps its circumscribed circle: the executive morphs where the costmap
+  /// has that much room (+ margin), driving first to the nearest such spot within the radius.
+  double morph_clearance_margin_m = 0.05;
+  double morph_search_radius_m = 3.0;
   /// Energy-optimal on a map with unexplored space: when the roadmap has no plan for the goal,
   /// decide as ground-first does (ground path if the grid planner finds one, else the paper's
   /// fixed-height straight flight) instead of failing. False: fail the goal with no_path.

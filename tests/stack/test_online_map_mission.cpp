@@ -49,15 +49,24 @@ TEST(OnlineMapMission, GroundFirstFliesOnlyAfterItsOwnMapShowsNoGroundPath) {
   // the walls seen left no ground path, morph and fly.
   EXPECT_EQ(r.goals[1].report.modes, (std::vector<std::string>{"ground", "transition", "air"}));
   EXPECT_GT(r.goals[1].report.distance_ground_m, 1.0);
-  const auto morph = std::find_if(r.transitions.begin(), r.transitions.end(),
+  // The goal is planned again once the ground path is blocked with no alternative; that plan
+  // (ground planner: no path) leads to the morph, possibly after a short drive to a spot with
+  // room for the UAS configuration, and nothing re-plans in between.
+  const auto blocked = std::find_if(r.transitions.begin(), r.transitions.end(), [](const auto& t) {
+    return t.to == State::kPlanning &&
+           contains(t.reason, "ground path blocked, no ground alternative");
+  });
+  ASSERT_NE(blocked, r.transitions.end());
+  const auto decided = std::next(blocked);
+  ASSERT_NE(decided, r.transitions.end());
+  EXPECT_TRUE(contains(decided->reason, "ground planner: no_path")) << decided->reason;
+  const auto morph = std::find_if(decided, r.transitions.end(),
                                   [](const auto& t) { return t.to == State::kMorphingToUas; });
   ASSERT_NE(morph, r.transitions.end());
-  ASSERT_NE(morph, r.transitions.begin());
-  const auto before = std::prev(morph);
-  EXPECT_EQ(before->to, State::kPlanning);
-  EXPECT_TRUE(contains(before->reason, "ground path blocked, no ground alternative"))
-      << before->reason;
-  EXPECT_TRUE(contains(morph->reason, "ground planner: no_path")) << morph->reason;
+  for (auto it = decided; it != morph; ++it)
+    EXPECT_NE(it->to, State::kPlanning) << it->reason;
+  for (auto it = r.transitions.begin(); it != blocked; ++it)
+    EXPECT_NE(it->to, State::kMorphingToUas) << "flew before its map showed no ground path";
   // The executive planned on the live map and was told of its changes.
   ASSERT_TRUE(r.online_map.has_value());
   EXPECT_GT(r.map_changes, 10);
