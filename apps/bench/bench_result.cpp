@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <limits>
+#include "core/clock.hpp"
 
 namespace morphnav::bench {
 
@@ -18,20 +19,12 @@ nlohmann::json BenchResult::toJson() const {
   return j;
 }
 
-namespace {
-double threadCpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
-}
-}  // namespace
-
 double timeMs(const std::function<void()>& fn, int repeats) {
   double best = std::numeric_limits<double>::infinity();
   for (int i = 0; i < repeats; ++i) {
-    const double t0 = threadCpuMs();
+    const double t0 = core::threadCpuMs();
     fn();
-    best = std::min(best, threadCpuMs() - t0);
+    best = std::min(best, core::threadCpuMs() - t0);
   }
   return best;
 }

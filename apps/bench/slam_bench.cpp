@@ -14,6 +14,7 @@
 
 #include "bench/bench_result.hpp"
 #include "bench/slam_bench.hpp"
+#include "core/clock.hpp"
 #include "slam/slam_system.hpp"
 #include "slam/trajectory_eval.hpp"
 #include "slam/tum_dataset.hpp"
@@ -21,12 +22,6 @@
 
 namespace morphnav::bench {
 namespace {
-
-double threadCpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
 
 struct LoadedSequence {
   slam::TumSequence seq;
@@ -56,13 +51,13 @@ RunResult runOurs(const LoadedSequence& s) {
   const core::Pose3 body0 = gt.front().pose * s.camera.body_to_camera.inverse();
   slam::SlamSystem slam(s.camera, {}, body0);
   std::size_t k = 0;
-  const double t0 = threadCpuMs();
+  const double t0 = core::threadCpuMs();
   for (const auto& f : s.frames) {
     while (k < s.seq.imu.size() && s.seq.imu[k].stamp_s <= f.stamp_s)
       slam.addImu(s.seq.imu[k++]);
     slam.track(f);
   }
-  const double cpu = threadCpuMs() - t0;
+  const double cpu = core::threadCpuMs() - t0;
   RunResult r;
   r.ms_per_frame = cpu / static_cast<double>(s.frames.size());
   r.ate_m = slam::computeAte(slam.trajectory(), gt).error_m.rmse;
@@ -93,9 +88,9 @@ RunResult runOpenCv(const LoadedSequence& s, cv::rgbd::Odometry& odom) {
     const auto& a = s.frames[i - 1];
     const auto& b = s.frames[i];
     cv::Mat rt;
-    const double t0 = threadCpuMs();
+    const double t0 = core::threadCpuMs();
     const bool ok = odom.compute(a.gray, a.depth, cv::Mat(), b.gray, b.depth, cv::Mat(), rt);
-    cpu += threadCpuMs() - t0;
+    cpu += core::threadCpuMs() - t0;
     if (ok) {
       Eigen::Matrix4d m;
       for (int r = 0; r < 4; ++r)

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <thread>
 
+#include <time.h>
+
 namespace morphnav::core {
 namespace {
 std::int64_t steadyNowNs() {
@@ -12,6 +14,12 @@ std::int64_t steadyNowNs() {
       .count();
 }
 }  // namespace
+
+double threadCpuMs() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
 
 std::int64_t secondsToNs(double seconds) {
   return std::llround(seconds * 1e9);

@@ -53,4 +53,8 @@ class SimClock final : public Clock {
 /// Converts seconds to integer nanoseconds, rounding to nearest.
 std::int64_t secondsToNs(double seconds);
 
+/// CPU time consumed by the calling thread, ms (CLOCK_THREAD_CPUTIME_ID): for per-stage costs
+/// that other load on the machine does not inflate.
+double threadCpuMs();
+
 }  // namespace morphnav::core

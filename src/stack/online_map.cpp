@@ -1,20 +1,11 @@
 #include "stack/online_map.hpp"
 
 #include <cmath>
-#include <ctime>
 #include <stdexcept>
 
+#include "core/clock.hpp"
+
 namespace morphnav::stack {
-namespace {
-
-double cpuMs() {
-  timespec t{};
-  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
-}
-
-}  // namespace
-
 OnlineMap::OnlineMap(const mapping::LiveMapParams& map_params, const OnlineMapParams& params)
     : params_(params), live_(map_params) {
   if (params.stride < 1) throw std::invalid_argument("OnlineMap: stride must be >= 1");
@@ -37,10 +28,10 @@ void OnlineMap::addFrame(const sim::RgbdFrame& frame, const core::Pose3& camera_
   d.intrinsics.cy = frame.intrinsics.cy - 0.5;
   d.depth_m = frame.depth;
   d.camera_pose = camera_in_map;
-  const double t0 = cpuMs();
+  const double t0 = core::threadCpuMs();
   const mapping::LiveMapUpdate u =
       live_.integrateDepthImage(d, params_.stride, params_.max_range_m);
-  stats_.insert_ms += cpuMs() - t0;
+  stats_.insert_ms += core::threadCpuMs() - t0;
   ++stats_.frames_inserted;
   stats_.rays += u.points;
   stats_.voxels_changed += u.voxels_changed;
@@ -49,9 +40,9 @@ void OnlineMap::addFrame(const sim::RgbdFrame& frame, const core::Pose3& camera_
 bool OnlineMap::flushIfDue(double now_s) {
   if (now_s < last_flush_s_ + params_.layer_period_s || !live_.hasPendingChanges()) return false;
   last_flush_s_ = now_s;
-  const double t0 = cpuMs();
+  const double t0 = core::threadCpuMs();
   const bool changed = live_.flushLayers();
-  stats_.layers_ms += cpuMs() - t0;
+  stats_.layers_ms += core::threadCpuMs() - t0;
   if (changed) ++stats_.layer_updates;
   return changed;
 }

@@ -3,7 +3,6 @@
 #include <poll.h>
 
 #include <cstdio>
-#include <ctime>
 #include <stdexcept>
 
 #include "core/clock.hpp"
@@ -65,12 +64,6 @@ class JammableBase final : public sim::mcu::SimBaseHardware {
   sim::mcu::VehicleBaseHardware hw_;
   std::optional<int> jammed_;
 };
-
-double threadCpuMs() {
-  timespec t{};
-  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
-}
 
 OnlineMapReport mapReport(const OnlineMap& om, const mapping::ScenarioMaps& truth, int rebuilds) {
   OnlineMapReport r;
@@ -176,10 +169,10 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
   if (online) {
     online_map.emplace(mapping::LiveMapParams::fromScenario(sc), opt.online);
     if (opt.policy == Policy::kEnergyOptimal) {
-      const double t0 = threadCpuMs();
+      const double t0 = core::threadCpuMs();
       live_mm = std::make_unique<planning::MultiModalPlanner>(sc, online_map->live().maps());
       live_mm->build();
-      out.stages.roadmap_ms += threadCpuMs() - t0;
+      out.stages.roadmap_ms += core::threadCpuMs() - t0;
     }
   }
   const mapping::ScenarioMaps& maps = online ? online_map->live().maps() : mw.maps();
@@ -212,9 +205,9 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
       base.update();
     }
     if (use_slam) {
-      const double t0 = threadCpuMs();
+      const double t0 = core::threadCpuMs();
       loc.update();
-      out.stages.slam_ms += threadCpuMs() - t0;
+      out.stages.slam_ms += core::threadCpuMs() - t0;
     } else {
       loc.update();
     }
@@ -291,15 +284,15 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
       // repaired: on a lazy roadmap repairRoadmap validates every edge and adds nodes each time
       // (cast_arena, 78 repairs: 55 ms for the first, 5 s on average), a lazy build 40-50 ms.
       if (roadmap_stale && exec.state() == mission::State::kPlanning) {
-        const double t0 = threadCpuMs();
+        const double t0 = core::threadCpuMs();
         live_mm->build();
-        out.stages.roadmap_ms += threadCpuMs() - t0;
+        out.stages.roadmap_ms += core::threadCpuMs() - t0;
         ++rebuilds;
         roadmap_stale = false;
       }
-      const double t0 = threadCpuMs();
+      const double t0 = core::threadCpuMs();
       exec.tick();
-      out.stages.executive_ms += threadCpuMs() - t0;
+      out.stages.executive_ms += core::threadCpuMs() - t0;
       std::size_t now_reached = 0;
       for (const auto& g : exec.goals())
         now_reached += g.reached;
