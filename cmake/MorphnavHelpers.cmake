@@ -14,6 +14,9 @@ if(MORPHNAV_BUILD_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 
 if(MORPHNAV_SANITIZE)
+  # -O1 with line tables only (-g1): ASan's reports keep file:line, and the sanitizer tests
+  # build in 954 s instead of 1684 s (-O2 -g) on this machine's 2 cores.
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -g1 -DNDEBUG")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()

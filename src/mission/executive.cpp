@@ -1,6 +1,7 @@
 #include "mission/executive.hpp"
 
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
@@ -308,7 +309,7 @@ void Executive::planCurrentGoal() {
   startNextLeg(why);
 }
 
-bool Executive::planGroundFirst(std::string& why) {
+bool Executive::planGroundFirst(std::string& why, bool energy_takeoff_spot) {
   const core::Vec3 goal = goal_list_[goal_index_].position;
   const auto cfg = ctx_.base->status().configuration;
   const auto& map = ctx_.maps->costmap.costmap();
@@ -320,7 +321,8 @@ bool Executive::planGroundFirst(std::string& why) {
           " m is not on the drivable surface the map has "
           "there (z " +
           std::to_string(surface) + " m): fly";
-    appendFlightLegs(goal);
+    appendFlightLegs(
+        goal, energy_takeoff_spot ? takeoffSpotToward(pose_->pose.position, goal) : std::nullopt);
     return true;
   }
   const auto res = astar_.plan(map, pose_->pose.position.head<2>(), goal.head<2>());
@@ -335,15 +337,25 @@ bool Executive::planGroundFirst(std::string& why) {
     return true;
   }
   why = "ground planner: " + std::string(planning::gridPlanStatusName(res.status)) + ": fly";
-  appendFlightLegs(goal);
+  std::optional<core::Vec3> spot;
+  if (energy_takeoff_spot && cfg != LocomotionMode::kAir) {
+    spot = takeoffSpotToward(pose_->pose.position, goal);
+    if (spot) {
+      std::ostringstream s;
+      s << std::fixed << std::setprecision(2) << " from the cheapest take-off spot (" << spot->x()
+        << ", " << spot->y() << ")";
+      why += s.str();
+    }
+  }
+  appendFlightLegs(goal, spot);
   return true;
 }
 
-void Executive::appendFlightLegs(const core::Vec3& goal) {
+void Executive::appendFlightLegs(const core::Vec3& goal, std::optional<core::Vec3> morph_spot) {
   if (ctx_.base->status().configuration != LocomotionMode::kAir) {
     const core::Vec3 here = pose_->pose.position;
     // No spot with room nearby: morph here (the given maps' plans always have room).
-    const core::Vec3 spot = morphSpotNear(here).value_or(here);
+    const core::Vec3 spot = morph_spot ? *morph_spot : morphSpotNear(here).value_or(here);
     if ((spot - here).head<2>().norm() > 0.05) legs_.push_back(Leg::drive(spot));
     legs_.push_back(Leg::morph(spot, LocomotionMode::kAir));
   }
@@ -393,7 +405,7 @@ bool Executive::planEnergyOptimal(std::string& why) {
     // air, has no plan yet: decide as the paper does (drive if the ground planner finds a path,
     // else the fixed-height straight flight) and plan again at the next goal.
     std::string paper_why;
-    planGroundFirst(paper_why);
+    planGroundFirst(paper_why, /*energy_takeoff_spot=*/true);
     why += "; not decidable on the known map, the paper's policy: " + paper_why;
     return true;
   }

@@ -104,16 +104,25 @@ class Executive {
   void landNow(const std::string& failsafe, const std::string& why);
   // Planning.
   void planCurrentGoal();
-  bool planGroundFirst(std::string& why);
+  /// The paper's policy. `energy_takeoff_spot`: when it flies, take off from
+  /// takeoffSpotToward() instead of the nearest spot with room (energy-optimal's fallback).
+  bool planGroundFirst(std::string& why, bool energy_takeoff_spot = false);
   bool planEnergyOptimal(std::string& why);
   Leg flyLegTo(const core::Vec3& goal) const;
-  bool mapHasUnknown() const;
+  bool mapHasUnknown() const;  ///< any costmap cell not yet seen (a map being built)
   /// Where to morph to the UAS near `here`: here when the costmap has room for the UAS
   /// configuration, else the nearest cell with room within morph_search_radius_m; nullopt: none.
   std::optional<core::Vec3> morphSpotNear(const core::Vec3& here) const;
-  /// Legs of the paper's flight from here: (drive to a spot with room, morph,) fly.
-  void appendFlightLegs(
-      const core::Vec3& goal);  ///< any costmap cell not yet seen (a map being built)
+  /// The take-off spot for the fixed-height straight flight to `goal` that costs least: of the
+  /// seen cells reachable from `here` with room to morph, the one minimising
+  /// c_g x drive length + f x flight length to the goal (the energy model's level costs; the
+  /// climb, the descent and the two morphs are the same from every spot). nullopt: none.
+  std::optional<core::Vec3> takeoffSpotToward(const core::Vec3& here, const core::Vec3& goal) const;
+  /// The Dijkstra behind both: `goal` null = nearest spot within the search radius.
+  std::optional<core::Vec3> searchMorphSpot(const core::Vec3& here, const core::Vec3* goal) const;
+  /// Legs of the paper's flight: (drive to `spot`, morph,) fly; `spot` nullopt: the nearest
+  /// spot with room to here (morphSpotNear), or here.
+  void appendFlightLegs(const core::Vec3& goal, std::optional<core::Vec3> spot = std::nullopt);
   void startNextLeg(const std::string& reason);
   void goalReached();
   // Ground (executive_ground.cpp).

@@ -29,6 +29,16 @@ std::size_t nearestVertex(const std::vector<core::Vec2>& p, const core::Vec2& q)
 }  // namespace
 
 std::optional<core::Vec3> Executive::morphSpotNear(const core::Vec3& here) const {
+  return searchMorphSpot(here, nullptr);
+}
+
+std::optional<core::Vec3> Executive::takeoffSpotToward(const core::Vec3& here,
+                                                       const core::Vec3& goal) const {
+  return searchMorphSpot(here, &goal);
+}
+
+std::optional<core::Vec3> Executive::searchMorphSpot(const core::Vec3& here,
+                                                     const core::Vec3* goal) const {
   // The UAS configuration is wider than the UGV: morphing sweeps its circumscribed circle.
   const double need = profile_.uas.circumscribedRadius() + params_.morph_clearance_margin_m;
   const auto& cb = ctx_.maps->costmap;
@@ -36,9 +46,16 @@ std::optional<core::Vec3> Executive::morphSpotNear(const core::Vec3& here) const
   const auto& dist = cb.obstacleDistance();
   int sx = 0, sy = 0;
   if (!map.worldToMap(here.x(), here.y(), sx, sy)) return std::nullopt;
-  if (dist[map.index(sx, sy)] >= need) return here;
-  // Nearest cell (by 8-connected path over cells the robot's centre may occupy) with the room.
-  const int reach = static_cast<int>(std::ceil(params_.morph_search_radius_m / map.resolution()));
+  if (!goal && dist[map.index(sx, sy)] >= need) return here;
+  // 8-connected paths over cells the robot's centre may occupy; with a goal, over seen cells
+  // only (a spot must be known to have room) and as far as they reach.
+  const int reach =
+      goal ? std::max(map.sizeX(), map.sizeY())
+           : static_cast<int>(std::ceil(params_.morph_search_radius_m / map.resolution()));
+  const double c_ground = energy_.groundCostPerMetre() * map.resolution();
+  const double c_air = energy_.airCostPerMetre();
+  std::optional<core::Vec3> best;
+  double best_score = std::numeric_limits<double>::infinity();
   std::vector<float> cost(map.cellCount(), std::numeric_limits<float>::infinity());
   using Item = std::pair<float, std::size_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
@@ -52,14 +69,22 @@ std::optional<core::Vec3> Executive::morphSpotNear(const core::Vec3& here) const
     const int y = static_cast<int>(idx / static_cast<std::size_t>(map.sizeX()));
     if (dist[idx] >= need) {
       const core::Vec2 w = map.mapToWorld(x, y);
-      return core::Vec3(w.x(), w.y(), here.z());
+      if (!goal) return core::Vec3(w.x(), w.y(), here.z());
+      const double score = c_ground * c + c_air * (goal->head<2>() - w).norm();
+      if (score < best_score) {
+        best_score = score;
+        best = core::Vec3(w.x(), w.y(), here.z());
+      }
     }
+    // Every spot popped later scores at least c_ground x its drive, which is beyond the best.
+    if (goal && best && c_ground * c > best_score) break;
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {
         const int nx = x + dx, ny = y + dy;
         if ((dx == 0 && dy == 0) || !map.inBounds(nx, ny)) continue;
         if (std::abs(nx - sx) > reach || std::abs(ny - sy) > reach) continue;
         if (map.cost(nx, ny) >= mapping::kInscribedInflatedObstacle) continue;
+        if (goal && !cb.cellKnown(nx, ny)) continue;
         const std::size_t n = map.index(nx, ny);
         const float nc = c + ((dx != 0 && dy != 0) ? 1.41421356f : 1.0f);
         if (nc < cost[n]) {
@@ -69,7 +94,7 @@ std::optional<core::Vec3> Executive::morphSpotNear(const core::Vec3& here) const
       }
     }
   }
-  return std::nullopt;
+  return best;
 }
 
 bool Executive::startDriving(const core::Vec3& target, std::string& why) {

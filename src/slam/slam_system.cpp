@@ -79,6 +79,19 @@ std::optional<core::Pose3> SlamSystem::predictFromAnchor(double stamp_s) const {
   return body * cam_in_body;
 }
 
+bool SlamSystem::gyroAgrees(const RefineResult& r, double stamp_s) const {
+  if (!params_.use_gyro || params_.weak_max_gyro_disagreement_rad <= 0.0 || !ever_tracked_ ||
+      r.inliers >= params_.bridge_anchor_min_inliers ||
+      stamp_s - anchor_.stamp_s > params_.bridge_max_s)
+    return true;
+  const auto rb = imu_.rotationBetween(anchor_.stamp_s, stamp_s);
+  if (!rb) return true;
+  const core::Pose3 cam_in_body = camera_.body_to_camera;
+  const core::Quat predicted = (anchor_.camera_pose * cam_in_body.inverse()).orientation * *rb;
+  const core::Quat tracked = (r.camera_pose * cam_in_body.inverse()).orientation;
+  return rotationAngle(predicted.inverse() * tracked) <= params_.weak_max_gyro_disagreement_rad;
+}
+
 std::vector<MapPointView> SlamSystem::localMap() const {
   std::set<int> kfs(loop_neighbours_.begin(), loop_neighbours_.end());
   const int n = static_cast<int>(keyframes_.size());
@@ -315,6 +328,11 @@ FrameResult SlamSystem::track(const RgbdInput& frame) {
       if (!r) r = relocalize(f);
       relocalized = r.has_value();
     }
+  }
+  if (r && !keyframes_.empty() && !gyroAgrees(*r, frame.stamp_s)) {
+    r.reset();
+    relocalized = false;
+    ++stats_.gyro_rejections;
   }
   bool bridged = false;
   std::optional<core::Pose3> bridge_pose;

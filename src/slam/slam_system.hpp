@@ -83,6 +83,13 @@ struct SlamParams {
   /// The bridge starts from the newest frame with at least this many inliers (the last frames
   /// before a loss have few and can be off by degrees, which then turns the whole new map).
   int bridge_anchor_min_inliers = 60;
+  /// A weak pose (fewer inliers than an anchor needs) whose rotation differs from the anchor's
+  /// turned by the gyro by more than this is not trusted: it is bridged if the bridge applies,
+  /// else the frame is lost. Found on the online-map mission: frames of a plain wall with 19-34
+  /// inliers were 0.03 rad off in yaw, one founded a keyframe, and the whole later map and
+  /// drive inherited the turn (13 cm after 4 m). The gyro's error over the 1 s window is a few
+  /// mrad (bias 2 mrad/s, 1 sigma). 0: off.
+  double weak_max_gyro_disagreement_rad = 0.01;
   /// Within this long after the last tracked frame, relocalization first searches around the
   /// last pose rotated by the gyro, within this radius.
   double relocalization_prior_s = 5.0;
@@ -125,7 +132,8 @@ struct SlamStats {
   int tracked_frames = 0;
   int tracking_losses = 0;  ///< transitions from tracked to lost
   int relocalizations = 0;
-  int bridges = 0;  ///< frames given the predicted pose (kBridged)
+  int bridges = 0;          ///< frames given the predicted pose (kBridged)
+  int gyro_rejections = 0;  ///< weak poses the gyro disagreed with (weak_max_gyro_disagreement_rad)
   int loop_closures = 0;
   int keyframes = 0;
   double frontend_ms_total = 0.0;
@@ -187,6 +195,8 @@ class SlamSystem {
   /// orientation rotated by the gyro since.
   /// nullopt without gyro samples over the interval.
   std::optional<core::Pose3> predictFromAnchor(double stamp_s) const;
+  /// False when a weak pose (SlamParams::weak_max_gyro_disagreement_rad) contradicts the gyro.
+  bool gyroAgrees(const RefineResult& r, double stamp_s) const;
   void addKeyframe(FrameFeatures f, const RgbdInput& frame, const RefineResult& r,
                    const std::vector<int>& votes, FrameResult& out);
   std::vector<StampedPose> keyframePoses() const;

@@ -56,6 +56,7 @@ nlohmann::json summaryJson(const RunResult& r) {
                    {"tracking_losses", st.tracking_losses},
                    {"relocalizations", st.relocalizations},
                    {"bridged_frames", st.bridges},
+                   {"gyro_rejected_frames", st.gyro_rejections},
                    {"loop_closures", st.loop_closures},
                    {"keyframes", st.keyframes},
                    {"error_rmse_m", r.slam->rmse_m},
@@ -120,6 +121,11 @@ void writeRunDirectory(const RunResult& r, const std::filesystem::path& dir) {
   s << summaryJson(r).dump(2) << "\n";
   std::ofstream t(dir / "trajectory.csv");
   t << r.trajectory_csv;
+  if (!r.slam_csv.empty()) {
+    std::ofstream c(dir / "slam.csv");
+    c << r.slam_csv;
+    if (!c) throw std::runtime_error("cannot write slam.csv into " + dir.string());
+  }
   if (!s || !t) throw std::runtime_error("cannot write into " + dir.string());
 }
 

@@ -345,6 +345,7 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
   if (use_camera) out.stages.camera_frames = static_cast<int>(sim.camera().framesRendered());
   if (slam_loc) {
     out.slam = slam_loc->accuracy();
+    out.slam_csv = slam_loc->traceCsv();
     out.slam_stats = slam_loc->slam().stats();
   }
   const sim::AirState air = sim.vehicle().airState();

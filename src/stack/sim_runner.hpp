@@ -107,6 +107,7 @@ struct RunResult {
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
   std::string trajectory_csv;
+  std::string slam_csv;  ///< per camera frame, with Perception::kSlam (SlamLocalization::traceCsv)
   std::optional<SlamAccuracy> slam;           ///< with Perception::kSlam
   std::optional<OnlineMapReport> online_map;  ///< with MapSource::kOnline
   /// Map changes the executive was told of (kOnline), and its re-plans by cause.

@@ -1,6 +1,7 @@
 #include "stack/slam_localization.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include <opencv2/imgproc.hpp>
 
@@ -23,6 +24,8 @@ void SlamLocalization::update() {
   in.depth = cv::Mat(k.height, k.width, CV_32FC1, frame->depth.data());
   const slam::FrameResult r = slam_.track(in);
   ms_total_ += r.frontend_ms + r.backend_ms;
+  const core::Pose3 truth = sim_.groundTruthPose();
+  appendTrace(r, truth);
   if (!r.tracked()) return;  // the estimate ages; the executive's failsafes see it
   robot::PoseEstimate e;
   e.stamp_s = r.stamp_s;
@@ -38,7 +41,20 @@ void SlamLocalization::update() {
   e.reset_counter = resets_;
   latest_ = e;
   tracked_ = TrackedFrame{std::move(*frame), r.camera_pose};
-  errors_.push_back((e.pose.position - sim_.groundTruthPose().position).norm());
+  errors_.push_back((e.pose.position - truth.position).norm());
+}
+
+void SlamLocalization::appendTrace(const slam::FrameResult& r, const core::Pose3& truth) {
+  char row[320];
+  const core::Vec3& p = r.body_pose.position;
+  const core::Vec3& q = truth.position;
+  const bool ok = r.tracked();
+  std::snprintf(
+      row, sizeof row, "%.3f,%s,%d,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
+      r.stamp_s, slam::toString(r.status), r.features, r.inliers, r.keyframe_added ? 1 : 0,
+      r.loop_closed ? 1 : 0, ok ? p.x() : NAN, ok ? p.y() : NAN, ok ? p.z() : NAN,
+      ok ? r.body_pose.yaw() : NAN, q.x(), q.y(), q.z(), truth.yaw(), ok ? (p - q).norm() : NAN);
+  trace_ += row;
 }
 
 SlamAccuracy SlamLocalization::accuracy() const {

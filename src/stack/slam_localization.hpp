@@ -5,6 +5,7 @@
 // to make the estimate.
 
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -40,8 +41,13 @@ class SlamLocalization final : public robot::Localization {
 
   const slam::SlamSystem& slam() const { return slam_; }
   SlamAccuracy accuracy() const;
+  /// One row per camera frame (lost ones too), header first: the estimate beside ground truth,
+  /// to see where an error starts (slam.csv in the run directory).
+  std::string traceCsv() const { return trace_; }
 
  private:
+  void appendTrace(const slam::FrameResult& r, const core::Pose3& truth);
+
   sim::Simulation& sim_;
   slam::SlamSystem slam_;
   std::optional<robot::PoseEstimate> latest_;
@@ -49,6 +55,9 @@ class SlamLocalization final : public robot::Localization {
   unsigned resets_ = 0;
   std::vector<double> errors_;
   double ms_total_ = 0.0;
+  std::string trace_ =
+      "t_s,status,features,inliers,keyframe,loop,x,y,z,yaw,true_x,true_y,true_z,true_yaw,"
+      "error_m\n";
 };
 
 }  // namespace morphnav::stack

@@ -151,6 +151,58 @@ TEST(SlamSystem, ShortLossWhileTurningInPlaceIsBridgedByTheGyro) {
   EXPECT_EQ(without_stats.bridges, 0);
 }
 
+TEST(SlamSystem, WeakPoseThatContradictsTheGyroIsNotTrusted) {
+  const auto params = testing::testCameraParams(320, 240);
+  // Turning on the spot; for three frames only a patch of the image is left, shifted sideways
+  // by 8 px: its few corners track to a pose turned by about 8 px / f (0.03 rad), as the plain
+  // close wall of the online-map mission did. The gyro knows better.
+  const BodyPath path = [](double t) {
+    return core::Pose3::fromXyzYaw(-3.0, -3.0, 0.0, 0.785 + 0.4 * t);
+  };
+  auto seq = testing::renderSequence(castArena(), params, path, 5.0, 15.0);
+  const auto imu = testing::imuFor(path, 5.0, 200.0);
+  const std::size_t bad0 = 30, bad1 = 33;
+  const int shift = 8;
+  for (std::size_t i = bad0; i < bad1; ++i) {
+    const cv::Mat g = seq[i].input.gray;
+    cv::Mat out(g.size(), g.type(), cv::Scalar(128));
+    const cv::Rect dst(110, 70, 100, 100);
+    g(dst + cv::Point(shift, 0)).copyTo(out(dst));
+    seq[i].input.gray = out;
+  }
+  const auto run = [&](const SlamParams& p) {
+    SlamSystem slam(testing::cameraModelFor(params), p, path(0.0));
+    std::vector<FrameResult> out;
+    std::size_t k = 0;
+    for (const auto& f : seq) {
+      while (k < imu.size() && imu[k].stamp_s <= f.input.stamp_s)
+        slam.addImu(imu[k++]);
+      out.push_back(slam.track(f.input));
+    }
+    return std::make_pair(std::move(out), slam.stats());
+  };
+  const auto maxAngleError = [&](const std::vector<FrameResult>& res, std::size_t from) {
+    double worst = 0.0;
+    for (std::size_t i = from; i < res.size(); ++i) {
+      if (!res[i].tracked()) continue;
+      const core::Pose3 err = seq[i].camera_truth.inverse() * res[i].camera_pose;
+      worst = std::max(worst, Eigen::AngleAxisd(err.orientation).angle());
+    }
+    return worst;
+  };
+  const auto [with, with_stats] = run({});
+  SlamParams off;
+  off.weak_max_gyro_disagreement_rad = 0.0;
+  const auto [without, without_stats] = run(off);
+  const double err_with = maxAngleError(with, bad0), err_without = maxAngleError(without, bad0);
+  std::cerr << "rotation error from the patch frames on: with the check " << err_with
+            << " rad, without " << err_without << " rad\n";
+  EXPECT_GE(with_stats.gyro_rejections, 1);
+  EXPECT_EQ(without_stats.gyro_rejections, 0);
+  EXPECT_LT(err_with, 0.01);
+  EXPECT_GT(err_without, 0.02);  // the check is what keeps the turn out
+}
+
 TEST(SlamSystem, RevisitIsALoopClosureThatLowersTheError) {
   const auto params = testing::testCameraParams(320, 240);
   // A circle of radius 1 m in the open north-west part of the arena, looking outwards at the

@@ -83,6 +83,35 @@ TEST(OnlineMapMission, GroundFirstFliesOnlyAfterItsOwnMapShowsNoGroundPath) {
             0.10 * omniscient.measuredTotal());
 }
 
+TEST(OnlineMapMission, EnergyOptimalFliesFromTheCheapestTakeOffSpotItHasSeen) {
+  // With the enclosure's inside unseen the roadmap has no plan for waypoint 2 (unknown air is
+  // never free for flight): energy-optimal drives as the paper does until its map shows no
+  // ground path, then takes off from the seen spot with room that costs least by the energy
+  // model (drive + fixed-height flight), not from where it found out.
+  const stack::RunResult eo =
+      stack::runSimMission(castArena(), onlineOptions(Policy::kEnergyOptimal));
+  const stack::RunResult gf =
+      stack::runSimMission(castArena(), onlineOptions(Policy::kGroundFirst));
+  ASSERT_EQ(eo.outcome, "success");
+  ASSERT_EQ(gf.outcome, "success");
+  EXPECT_EQ(eo.collisions, 0);
+  EXPECT_TRUE(eo.sim_failures.empty());
+  const auto decided = std::find_if(
+      eo.transitions.begin(), eo.transitions.end(),
+      [](const auto& t) { return contains(t.reason, "fly from the cheapest take-off spot"); });
+  ASSERT_NE(decided, eo.transitions.end());
+  ASSERT_EQ(eo.goals.size(), 3u);
+  const auto& wp2 = eo.goals[1];
+  EXPECT_EQ(wp2.report.modes, (std::vector<std::string>{"ground", "transition", "air"}));
+  // Ground-first flies from where it found no ground path; energy-optimal drives on to the
+  // enclosure's side nearest the goal and flies a shorter hop, for less energy.
+  EXPECT_LT(wp2.report.distance_air_m, gf.goals[1].report.distance_air_m - 1.0);
+  EXPECT_LT(wp2.measured_j, gf.goals[1].measured_j);
+  std::cerr << "waypoint 2: energy-optimal " << wp2.report.distance_air_m << " m flown, "
+            << wp2.measured_j << " J; ground-first " << gf.goals[1].report.distance_air_m << " m, "
+            << gf.goals[1].measured_j << " J\n";
+}
+
 TEST(OnlineMapMission, ObstaclePlacedOnThePlannedGroundPathIsSeenAndDrivenAround) {
   // At t = 3 s a 0.5 x 0.5 x 0.6 m box appears where the planned path to waypoint 1 runs (the
   // robot passes (-2.87, -0.10) at about t = 8 s when nothing is there), 2.4 m ahead.
