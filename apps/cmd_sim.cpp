@@ -64,7 +64,8 @@ void printRunTable(const stack::RunResult& r, std::ostream& os) {
   if (r.online_map) {
     const auto& m = *r.online_map;
     os << "map online: " << m.stats.frames_inserted << " frames inserted, " << m.stats.layer_updates
-       << " layer updates, " << m.roadmap_rebuilds << " roadmap rebuilds; " << m.lethal_cells_seen
+       << " layer updates (" << m.stats.reanchors << " re-anchored after loop closures), "
+       << m.roadmap_rebuilds << " roadmap rebuilds; " << m.lethal_cells_seen
        << "/" << m.lethal_cells_truth << " true obstacle cells seen, " << m.lethal_cells_false
        << " false\n";
   }

@@ -37,6 +37,15 @@ void OnlineMap::addFrame(const sim::RgbdFrame& frame, const core::Pose3& camera_
   stats_.voxels_changed += u.voxels_changed;
 }
 
+void OnlineMap::reanchor(
+    const std::vector<std::pair<core::Pose3, std::vector<Eigen::Vector3f>>>& keyframes) {
+  const double t0 = core::threadCpuMs();
+  live_.reanchor(keyframes, params_.max_range_m);
+  stats_.insert_ms += core::threadCpuMs() - t0;
+  ++stats_.reanchors;
+  ++stats_.layer_updates;
+}
+
 bool OnlineMap::flushIfDue(double now_s) {
   if (now_s < last_flush_s_ + params_.layer_period_s || !live_.hasPendingChanges()) return false;
   last_flush_s_ = now_s;

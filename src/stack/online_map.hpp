@@ -12,6 +12,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <utility>
+#include <vector>
 
 #include "core/geometry.hpp"
 #include "mapping/live_map.hpp"
@@ -31,6 +33,10 @@ struct OnlineMapParams {
   double max_range_m = 4.0;
   int insert_every = 1;         ///< insert every n-th camera frame
   double layer_period_s = 0.5;  ///< layers updated (and the planners told) at most this often
+  /// After a SLAM loop closure the map is rebuilt from the keyframes' depth clouds at their
+  /// corrected poses (thinned to this map's ray density), as RTAB-Map re-assembles its grid
+  /// from the optimised graph. Costs about one frame insertion per keyframe.
+  bool reanchor_on_loop_closure = true;
 };
 
 struct OnlineMapStats {
@@ -41,6 +47,7 @@ struct OnlineMapStats {
   std::size_t voxels_changed = 0;
   double insert_ms = 0.0;  ///< CPU, OctoMap insertion, total
   double layers_ms = 0.0;  ///< CPU, layer updates, total
+  int reanchors = 0;        ///< rebuilds from keyframes after loop closures (CPU in insert_ms)
 };
 
 class OnlineMap {
@@ -54,6 +61,9 @@ class OnlineMap {
   /// Updates the layers when `now_s` is at least layer_period_s after the last update and
   /// something changed; true when the layers changed (the live map's callback has then run).
   bool flushIfDue(double now_s);
+  /// Rebuilds the map from keyframe depth clouds (optical frame, metres) at corrected poses;
+  /// the layers are rebuilt too (mapping::LiveMap::reanchor).
+  void reanchor(const std::vector<std::pair<core::Pose3, std::vector<Eigen::Vector3f>>>& keyframes);
 
   const mapping::LiveMap& live() const { return live_; }
   mapping::LiveMap& live() { return live_; }

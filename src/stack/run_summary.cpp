@@ -71,6 +71,7 @@ nlohmann::json summaryJson(const RunResult& r) {
                         {"rays", m.stats.rays},
                         {"voxels_changed", m.stats.voxels_changed},
                         {"layer_updates", m.stats.layer_updates},
+                        {"reanchors", m.stats.reanchors},
                         {"roadmap_rebuilds", m.roadmap_rebuilds},
                         {"occupied_voxels", m.occupied_voxels},
                         {"free_voxels", m.free_voxels},

@@ -181,6 +181,26 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
   Executive exec({&clock, &fc, &base, &loc, &sc.robot, &maps, mm}, opt.policy, opt.executive);
   int rebuilds = 0;
   bool roadmap_stale = false;
+  // After a loop closure: the live map re-assembled from the keyframes at their corrected poses.
+  bool reanchored = false;
+  if (online_map && slam_loc && opt.online.reanchor_on_loop_closure) {
+    slam_loc->setLoopClosureCallback([&](const slam::SlamSystem& slam) {
+      const int cloud_stride = std::max(1, slam.params().cloud_stride_px);
+      const int ratio = std::max(1, opt.online.stride / cloud_stride);
+      const std::size_t every = static_cast<std::size_t>(ratio) * static_cast<std::size_t>(ratio);
+      std::vector<std::pair<core::Pose3, std::vector<Eigen::Vector3f>>> kfs;
+      kfs.reserve(slam.keyframes().size());
+      for (const auto& kf : slam.keyframes()) {
+        std::vector<Eigen::Vector3f> pts;
+        pts.reserve(kf.cloud.size() / every + 1);
+        for (std::size_t i = 0; i < kf.cloud.size(); i += every)
+          pts.push_back(kf.cloud[i]);
+        kfs.emplace_back(kf.pose, std::move(pts));
+      }
+      online_map->reanchor(kfs);
+      reanchored = true;
+    });
+  }
 
   double last_vision_s = -1.0;
   std::uint64_t frames_seen = 0;
@@ -275,6 +295,12 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
     pump();
     if (clock.nowNs() >= next_tick) {
       next_tick = clock.nowNs() + tick_ns;
+      if (reanchored) {
+        reanchored = false;
+        roadmap_stale = live_mm != nullptr;
+        ++out.map_changes;
+        exec.notifyMapChanged("live map re-anchored after a loop closure");
+      }
       if (online_map && online_map->flushIfDue(t)) {
         roadmap_stale = live_mm != nullptr;
         ++out.map_changes;

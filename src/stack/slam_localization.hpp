@@ -4,6 +4,7 @@
 // its body pose is the estimate. Ground truth is read only to score the SLAM (accuracy()), never
 // to make the estimate.
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -40,6 +41,10 @@ class SlamLocalization final : public robot::Localization {
   std::optional<TrackedFrame> takeTrackedFrame() { return std::exchange(tracked_, std::nullopt); }
 
   const slam::SlamSystem& slam() const { return slam_; }
+  /// Called after every SLAM loop closure (keyframe poses corrected), inside update().
+  void setLoopClosureCallback(std::function<void(const slam::SlamSystem&)> cb) {
+    slam_.setLoopClosureCallback([this, cb = std::move(cb)](const auto&) { cb(slam_); });
+  }
   SlamAccuracy accuracy() const;
   /// One row per camera frame (lost ones too), header first: the estimate beside ground truth,
   /// to see where an error starts (slam.csv in the run directory).
