@@ -65,8 +65,8 @@ void printRunTable(const stack::RunResult& r, std::ostream& os) {
     const auto& m = *r.online_map;
     os << "map online: " << m.stats.frames_inserted << " frames inserted, " << m.stats.layer_updates
        << " layer updates (" << m.stats.reanchors << " re-anchored after loop closures), "
-       << m.roadmap_rebuilds << " roadmap rebuilds; " << m.lethal_cells_seen
-       << "/" << m.lethal_cells_truth << " true obstacle cells seen, " << m.lethal_cells_false
+       << m.roadmap_rebuilds << " roadmap rebuilds; " << m.lethal_cells_seen << "/"
+       << m.lethal_cells_truth << " true obstacle cells seen, " << m.lethal_cells_false
        << " false\n";
   }
   if (r.stages.camera_frames > 0) {

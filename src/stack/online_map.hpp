@@ -47,7 +47,7 @@ struct OnlineMapStats {
   std::size_t voxels_changed = 0;
   double insert_ms = 0.0;  ///< CPU, OctoMap insertion, total
   double layers_ms = 0.0;  ///< CPU, layer updates, total
-  int reanchors = 0;        ///< rebuilds from keyframes after loop closures (CPU in insert_ms)
+  int reanchors = 0;       ///< rebuilds from keyframes after loop closures (CPU in insert_ms)
 };
 
 class OnlineMap {

@@ -28,4 +28,35 @@ TEST(SlamMission, PaperExperimentOnTheSlamPose) {
   EXPECT_LT(r.slam->max_m, 0.10);
 }
 
+TEST(SlamMission, FullStackFromAnEmptyMapReanchorsAfterLoopClosures) {
+  // SLAM pose and the map built online from the camera at the profile's 640 x 480 (at 320 x 240
+  // the SLAM's yaw drifts by 1 mrad/s on this mission and it does not finish): the paper's
+  // mission from nothing, as `morphnav demo --full-stack` runs it. About a minute of CPU.
+  stack::MissionWorld world(world::loadBuiltinScenario("cast_arena"));
+  stack::RunOptions opt;
+  opt.policy = mission::Policy::kGroundFirst;
+  opt.perception = stack::Perception::kSlam;
+  opt.map = stack::MapSource::kOnline;
+  const auto r = stack::runSimMission(world, opt);
+  EXPECT_EQ(r.outcome, "success");
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_TRUE(r.sim_failures.empty());
+  EXPECT_FALSE(r.final_armed);
+  ASSERT_TRUE(r.slam && r.online_map);
+  // Every loop closure re-anchored the live map (and told the executive).
+  EXPECT_GE(r.slam_stats.loop_closures, 1);
+  EXPECT_EQ(r.online_map->stats.reanchors, r.slam_stats.loop_closures);
+  EXPECT_GE(r.map_changes, r.online_map->stats.reanchors);
+  // The map from the SLAM's poses: most of the true obstacle cells passed, none where the
+  // scenario is free.
+  EXPECT_GT(r.online_map->lethal_cells_seen, r.online_map->lethal_cells_truth / 2);
+  EXPECT_EQ(r.online_map->lethal_cells_false, 0u);
+  // The bounds (measured 24 / 48 mm).
+  EXPECT_LT(r.slam->rmse_m, 0.03);
+  EXPECT_LT(r.slam->max_m, 0.10);
+  std::cerr << "SLAM " << r.slam->rmse_m << " / " << r.slam->max_m << " m, "
+            << r.slam_stats.loop_closures << " loop closures, " << r.slam_stats.gyro_rejections
+            << " weak poses rejected\n";
+}
+
 }  // namespace
