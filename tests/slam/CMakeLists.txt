@@ -6,6 +6,9 @@ foreach(name tum_dataset trajectory_eval pose_graph bow camera_model tracker sla
       set(labels sanitize)  # a parser: also runs under ASan + UBSan
     endif()
     set(deps morphnav::slam)
+    if(name STREQUAL "tum_dataset")
+      set(deps morphnav::slam_dataset)
+    endif()
     if(name STREQUAL "slam_system")
       list(APPEND deps morphnav::sim)  # sequences rendered by the simulator's camera
     endif()
