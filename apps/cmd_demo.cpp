@@ -1,7 +1,7 @@
-// `morphnav demo [--full-stack] [--out DIR] [--json]`: the paper's experiment on the built-in
-// cast_arena with both policies, and a comparison table. --full-stack: the robot perceives (SLAM
+// `morphnav demo [--omniscient] [--out DIR] [--json]`: the paper's experiment on the built-in
+// cast_arena with both policies, and a comparison table. By default the robot perceives (SLAM
 // on the simulated D455 + IMU, map built online from an empty one) and each run is compared with
-// the omniscient run of the same policy (given map, ground-truth pose).
+// the omniscient run of the same policy (given map, ground-truth pose); --omniscient: only those.
 
 #include <exception>
 #include <iostream>
@@ -22,12 +22,16 @@ void printRunTable(const stack::RunResult& r, std::ostream& os);
 void registerDemoCommand(CLI::App& app, int& exit_code) {
   auto out = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
-  auto full = std::make_shared<bool>(false);
+  auto full = std::make_shared<bool>(true);
   auto* cmd = app.add_subcommand("demo", "the paper's experiment (cast_arena), both policies");
   cmd->add_option("--out", *out, "directory for one run directory per policy");
   cmd->add_flag("--json", *json, "print {runs: [...]} on stdout");
   cmd->add_flag("--full-stack", *full,
-                "SLAM pose and a map built online from the camera, vs the omniscient runs");
+                "SLAM pose and a map built online from the camera, vs the omniscient runs "
+                "(the default)");
+  cmd->add_flag_callback(
+      "--omniscient", [full] { *full = false; },
+      "only the omniscient runs: the scenario's map and the ground-truth pose (about 1 s)");
   cmd->callback([out, json, full, &exit_code] {
     exit_code = runGuarded([&] {
       core::RealClock wall;

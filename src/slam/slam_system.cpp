@@ -89,7 +89,12 @@ bool SlamSystem::gyroAgrees(const RefineResult& r, double stamp_s) const {
   const core::Pose3 cam_in_body = camera_.body_to_camera;
   const core::Quat predicted = (anchor_.camera_pose * cam_in_body.inverse()).orientation * *rb;
   const core::Quat tracked = (r.camera_pose * cam_in_body.inverse()).orientation;
-  return rotationAngle(predicted.inverse() * tracked) <= params_.weak_max_gyro_disagreement_rad;
+  // Heading only: roll and pitch are held by the back end's gravity prior, and near the ground
+  // (a touchdown 0.7 m from a wall) weak poses scatter by 15 mrad in pitch while their heading
+  // is right; a heading error is what nothing else corrects.
+  const Eigen::AngleAxisd diff(predicted.inverse() * tracked);
+  const core::Vec3 in_map = predicted * (diff.axis() * diff.angle());
+  return std::abs(in_map.z()) <= params_.weak_max_gyro_disagreement_rad;
 }
 
 std::vector<MapPointView> SlamSystem::localMap() const {

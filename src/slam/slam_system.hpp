@@ -83,8 +83,8 @@ struct SlamParams {
   /// The bridge starts from the newest frame with at least this many inliers (the last frames
   /// before a loss have few and can be off by degrees, which then turns the whole new map).
   int bridge_anchor_min_inliers = 60;
-  /// A weak pose (fewer inliers than an anchor needs) whose rotation differs from the anchor's
-  /// turned by the gyro by more than this is not trusted: it is bridged if the bridge applies,
+  /// A weak pose (fewer inliers than an anchor needs) whose heading (rotation about the map's
+  /// z) differs from the anchor's turned by the gyro by more than this is not trusted: it is bridged if the bridge applies,
   /// else the frame is lost. Found on the online-map mission: frames of a plain wall with 19-34
   /// inliers were 0.03 rad off in yaw, one founded a keyframe, and the whole later map and
   /// drive inherited the turn (13 cm after 4 m). The gyro's error over the 1 s window is a few
