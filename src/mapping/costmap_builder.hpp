@@ -72,6 +72,8 @@ class CostmapBuilder {
 
   const Costmap2D& costmap() const { return costmap_; }
   const CostmapParams& params() const { return params_; }
+  /// The ground under unknown cells (the floor the mission started on), m.
+  double groundHeight() const { return ground_height_; }
   /// Distance (m) from each cell centre to the nearest lethal cell centre (inf: none known).
   const std::vector<float>& obstacleDistance() const { return distance_; }
   std::size_t lethalCells() const;

@@ -1,5 +1,6 @@
 #include "mission/executive.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -373,10 +374,17 @@ bool Executive::mapHasUnknown() const {
 
 Leg Executive::flyLegTo(const core::Vec3& goal) const {
   // The paper: take off to a fixed height, straight line at that height, land on the target.
+  // The height is above the ground, not above a raised take-off surface, but at least the
+  // landing hand-over height above the take-off and landing surfaces. (From a 1.2 m platform
+  // top, 1.8 m above it put the level D455 at 3 m over an open floor: no texture within its
+  // 6 m depth range, SLAM lost, and the failsafe landed the robot.)
   Leg leg = Leg::fly(goal);
   const double base_z = pose_->pose.position.z();
-  leg.takeoff_altitude = profile_.air.takeoff_altitude;
-  const double cruise_z = base_z + leg.takeoff_altitude;
+  const double hop = params_.land_handover_height_m;
+  const double cruise_z =
+      std::max({ctx_.maps->costmap.groundHeight() + profile_.air.takeoff_altitude, base_z + hop,
+                goal.z() + hop});
+  leg.takeoff_altitude = cruise_z - base_z;
   leg.route = {{goal.x(), goal.y(), cruise_z}};
   return leg;
 }

@@ -182,6 +182,9 @@ class Executive {
   core::Vec3 drive_target_ = core::Vec3::Zero();
   bool map_changed_ = false;
   double drive_pred_length_ = 0.0;  ///< planned length of what was driven (re-plans included)
+  control::LocalPlanStatus last_local_status_ = control::LocalPlanStatus::kFollowing;
+  double stuck_since_ = -1.0;  ///< since when no local command is valid (< 0: not stuck)
+  bool stuck_replanned_ = false;
 
   // Morph.
   std::optional<robot::CommandTicket> morph_ticket_;

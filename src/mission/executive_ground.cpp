@@ -1,8 +1,11 @@
 // Executive: driving (grid A* + smoothing + ReplanPolicy + DWA) and morphing.
+#include <algorithm>
 #include <cmath>
 #include <functional>
+#include <iomanip>
 #include <limits>
 #include <queue>
+#include <sstream>
 #include <vector>
 
 #include "core/logging.hpp"
@@ -111,6 +114,8 @@ bool Executive::startDriving(const core::Vec3& target, std::string& why) {
   dwa_->setPath(drive_path_);
   drive_target_ = target;
   drive_pred_length_ = polylineLength(drive_path_);
+  stuck_since_ = -1.0;
+  stuck_replanned_ = false;
   map_changed_ = false;
   const double expected = drive_pred_length_ / profile_.ground.cruise_speed;
   deadline_ = now() + params_.motion_timeout_factor * expected + params_.motion_timeout_margin_s;
@@ -138,6 +143,13 @@ bool Executive::replanGround(planning::ReplanReason reason) {
   drive_path_ = planning::smoothGridPath(astar_, map, res, sp);
   dwa_->setPath(drive_path_);
   drive_pred_length_ += polylineLength(drive_path_);
+  // A path learned on the way (a wall's end farther than the first plan assumed) gets the time
+  // to drive it, as a new flight route does; the driving timeout is for a robot that stopped
+  // making way, not for one that found the detour long.
+  deadline_ = std::max(deadline_, now() +
+                                      params_.motion_timeout_factor * polylineLength(drive_path_) /
+                                          profile_.ground.cruise_speed +
+                                      params_.motion_timeout_margin_s);
   log_.push_back(
       {now(), state_, state_, "re-planned: " + std::string(planning::replanReasonName(reason))});
   return true;
@@ -168,6 +180,34 @@ void Executive::tickDriving() {
   }
   const auto& odo = ctx_.base->status().odometry;
   const auto r = dwa_->computeVelocity(map, pose, {odo.linear, odo.angular}, now());
+  if (r.status != last_local_status_) {
+    core::logger()->debug("mission: local planner {} at ({:.2f}, {:.2f}, {:.2f}) t={:.1f}",
+                          control::localPlanStatusName(r.status), pose.x, pose.y, pose.yaw, now());
+    last_local_status_ = r.status;
+  }
+  if (r.status == control::LocalPlanStatus::kNoValidCommand) {
+    if (stuck_since_ < 0.0) stuck_since_ = now();
+    const double stuck = now() - stuck_since_;
+    if (stuck >= params_.stuck_timeout_s) {
+      std::ostringstream s;
+      s << std::fixed << std::setprecision(2) << "stuck: no collision-free local command for "
+        << stuck << " s at (" << pose.x << ", " << pose.y << ")";
+      failGoal("stuck", s.str());
+      return;
+    }
+    if (stuck >= params_.stuck_replan_s && !stuck_replanned_) {
+      stuck_replanned_ = true;
+      if (!replanGround(planning::ReplanReason::kPathBlocked)) {
+        stopWheels();
+        ++goal_replans_;
+        transition(State::kPlanning, "stuck with no ground alternative: re-planning the goal");
+        return;
+      }
+    }
+  } else {
+    stuck_since_ = -1.0;
+    stuck_replanned_ = false;
+  }
   if (r.status == control::LocalPlanStatus::kGoalReached) {
     stopWheels();
     if (std::abs(odo.linear) > params_.stop_speed_mps ||

@@ -87,6 +87,12 @@ struct ExecutiveParams {
   double motion_timeout_factor = 3.0;     ///< driving / flying: this x the expected time
   double motion_timeout_margin_s = 30.0;  ///< ... plus this
   double stop_speed_mps = 0.02;           ///< "stopped" for morphing
+  /// Driving with no collision-free local command (every DWA sample and the recovery collide,
+  /// e.g. beside a shelf end whose unseen side counts as obstacle): after stuck_replan_s the
+  /// ground path is planned again as if blocked; after stuck_timeout_s the goal fails with
+  /// `stuck` instead of waiting out the driving timeout (minutes on a long path).
+  double stuck_replan_s = 2.0;
+  double stuck_timeout_s = 10.0;
   /// A goal is planned again from where the robot is when its ground path is blocked with no
   /// ground alternative (on a live map: the robot has seen the wall): the policy then decides
   /// (ground-first flies). After this many re-plans of one goal it fails with no_path.
