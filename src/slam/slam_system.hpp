@@ -84,11 +84,11 @@ struct SlamParams {
   /// before a loss have few and can be off by degrees, which then turns the whole new map).
   int bridge_anchor_min_inliers = 60;
   /// A weak pose (fewer inliers than an anchor needs) whose heading (rotation about the map's
-  /// z) differs from the anchor's turned by the gyro by more than this is not trusted: it is bridged if the bridge applies,
-  /// else the frame is lost. Found on the online-map mission: frames of a plain wall with 19-34
-  /// inliers were 0.03 rad off in yaw, one founded a keyframe, and the whole later map and
-  /// drive inherited the turn (13 cm after 4 m). The gyro's error over the 1 s window is a few
-  /// mrad (bias 2 mrad/s, 1 sigma). 0: off.
+  /// z) differs from the anchor's turned by the gyro by more than this is not trusted: it is
+  /// bridged if the bridge applies, else the frame is lost. Found on the online-map mission: frames
+  /// of a plain wall with 19-34 inliers were 0.03 rad off in yaw, one founded a keyframe, and the
+  /// whole later map and drive inherited the turn (13 cm after 4 m). The gyro's error over the 1 s
+  /// window is a few mrad (bias 2 mrad/s, 1 sigma). 0: off.
   double weak_max_gyro_disagreement_rad = 0.01;
   /// Within this long after the last tracked frame, relocalization first searches around the
   /// last pose rotated by the gyro, within this radius.
