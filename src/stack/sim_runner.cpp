@@ -353,6 +353,10 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
   out.collisions = sim.collisionCount();
   for (const auto& e : sim.eventLog())
     if (sim::isFailure(e.type)) {
+      // Safety before success: the executive cannot know of a collision, fall or hard landing
+      // the simulator recorded, and a run with one is never a success (the first one names it).
+      if (out.outcome == "success")
+        out.outcome = "failed:" + std::string(sim::eventTypeName(e.type));
       char where[96];
       std::snprintf(where, sizeof where, " at t=%.2f s (%.2f, %.2f, %.2f)",
                     1e-9 * static_cast<double>(e.stamp_ns), e.position.x(), e.position.y(),

@@ -146,6 +146,7 @@ TEST(OnlineMapMission, ObstaclePlacedOnThePlannedGroundPathIsSeenAndDrivenAround
   blind.world_changes = opt.world_changes;
   const stack::RunResult b = stack::runSimMission(castArena(), blind);
   EXPECT_GT(b.collisions, 0);
+  EXPECT_NE(b.outcome, "success");  // a run that hit something never says success
 }
 
 // A wall across the whole world, the goal behind it: ground-first drives to the wall, finds no
@@ -188,6 +189,7 @@ TEST(OnlineMapMission, PanelAppearingAcrossTheFlightIsSeenAndClimbedOver) {
   blind.world_changes = opt.world_changes;
   const stack::RunResult b = stack::runSimMission(wallWorld(), blind);
   EXPECT_GT(b.collisions, 0);
+  EXPECT_NE(b.outcome, "success") << b.outcome;
 }
 
 TEST(OnlineMapMission, BadOnlineParametersAreRejectedBeforeTheRun) {
