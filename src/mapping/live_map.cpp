@@ -75,12 +75,16 @@ void checkPose(const core::Pose3& pose) {
 
 // Camera-frame point `i` to the map frame (r: the camera's rotation), the endpoint moved `push`
 // further along its ray.
-octomap::point3d toMapPoint(const Eigen::Vector3f& pt, std::size_t i, const Eigen::Matrix3d& r,
-                            const core::Vec3& position, double push) {
+void checkPoint(const Eigen::Vector3f& pt, std::size_t i) {
   if (!pt.allFinite()) {
     throw std::invalid_argument("LiveMap: point " + std::to_string(i) +
                                 " is not finite (drop no-return pixels before inserting)");
   }
+}
+
+octomap::point3d toMapPoint(const Eigen::Vector3f& pt, std::size_t i, const Eigen::Matrix3d& r,
+                            const core::Vec3& position, double push) {
+  checkPoint(pt, i);
   const core::Vec3 ray = r * pt.cast<double>();
   const double len = ray.norm();
   const core::Vec3 p = position + (len > 0.0 ? ray * (1.0 + push / len) : ray);
@@ -498,8 +502,11 @@ void LiveMap::reanchor(
     double max_range_m) {
   checkRange(max_range_m);
   // Check everything first: a bad keyframe throws before the map is touched.
-  for (const auto& [pose, pts] : keyframes)
-    toMapCloud(pts, pose, params_.endpoint_push);
+  for (const auto& [pose, pts] : keyframes) {
+    checkPose(pose);
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      checkPoint(pts[i], i);
+  }
   // Into an empty tree by the same batched insertion as every frame (equal to
   // OcTree::insertPointCloud, about 7x less CPU).
   maps_.occupancy = OccupancyMap(params_.costmap.resolution);

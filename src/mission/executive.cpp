@@ -372,6 +372,10 @@ bool Executive::mapHasUnknown() const {
   return false;
 }
 
+double Executive::motionDeadline(double expected_s) const {
+  return now() + params_.motion_timeout_factor * expected_s + params_.motion_timeout_margin_s;
+}
+
 Leg Executive::flyLegTo(const core::Vec3& goal) const {
   // The paper: take off to a fixed height, straight line at that height, land on the target.
   // The height is above the ground, not above a raised take-off surface, but at least the

@@ -109,6 +109,9 @@ class Executive {
   bool planGroundFirst(std::string& why, bool energy_takeoff_spot = false);
   bool planEnergyOptimal(std::string& why);
   Leg flyLegTo(const core::Vec3& goal) const;
+  /// Deadline of a drive or flight expected to take `expected_s`: motion_timeout_factor x it +
+  /// motion_timeout_margin_s from now.
+  double motionDeadline(double expected_s) const;
   bool mapHasUnknown() const;  ///< any costmap cell not yet seen (a map being built)
   /// Where to morph to the UAS near `here`: here when the costmap has room for the UAS
   /// configuration, else the nearest cell with room within morph_search_radius_m; nullopt: none.

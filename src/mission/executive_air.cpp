@@ -85,7 +85,7 @@ void Executive::tickTakingOff() {
   reports_[goal_index_].predicted_air_j +=
       predictor_.flightJ(leg.takeoff_altitude, {carrot_path_.begin(), carrot_path_.end()});
   transition(State::kFlying, "reached take-off altitude");
-  deadline_ = now() + params_.motion_timeout_factor * expected + params_.motion_timeout_margin_s;
+  deadline_ = motionDeadline(expected);
   sendCarrot();
 }
 
@@ -172,8 +172,7 @@ bool Executive::rerouteOverObstacle(double top_z) {
   double expected = 0.0;
   for (std::size_t i = 1; i < carrot_path_.size(); ++i)
     expected += predictor_.segmentTime(carrot_path_[i - 1], carrot_path_[i]);
-  deadline_ = std::max(deadline_, now() + params_.motion_timeout_factor * expected +
-                                      params_.motion_timeout_margin_s);
+  deadline_ = std::max(deadline_, motionDeadline(expected));
   return true;
 }
 

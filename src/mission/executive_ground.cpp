@@ -118,7 +118,7 @@ bool Executive::startDriving(const core::Vec3& target, std::string& why) {
   stuck_replanned_ = false;
   map_changed_ = false;
   const double expected = drive_pred_length_ / profile_.ground.cruise_speed;
-  deadline_ = now() + params_.motion_timeout_factor * expected + params_.motion_timeout_margin_s;
+  deadline_ = motionDeadline(expected);
   return true;
 }
 
@@ -142,14 +142,12 @@ bool Executive::replanGround(planning::ReplanReason reason) {
   sp.output_spacing_m = 0.1;
   drive_path_ = planning::smoothGridPath(astar_, map, res, sp);
   dwa_->setPath(drive_path_);
-  drive_pred_length_ += polylineLength(drive_path_);
+  const double length = polylineLength(drive_path_);
+  drive_pred_length_ += length;
   // A path learned on the way (a wall's end farther than the first plan assumed) gets the time
   // to drive it, as a new flight route does; the driving timeout is for a robot that stopped
   // making way, not for one that found the detour long.
-  deadline_ = std::max(deadline_, now() +
-                                      params_.motion_timeout_factor * polylineLength(drive_path_) /
-                                          profile_.ground.cruise_speed +
-                                      params_.motion_timeout_margin_s);
+  deadline_ = std::max(deadline_, motionDeadline(length / profile_.ground.cruise_speed));
   log_.push_back(
       {now(), state_, state_, "re-planned: " + std::string(planning::replanReasonName(reason))});
   return true;

@@ -42,6 +42,21 @@ double maxError(const Trajectory& est, const Trajectory& truth) {
   return worst;
 }
 
+// Every frame through a fresh SLAM (the IMU fed up to each frame): the results and the stats.
+std::pair<std::vector<FrameResult>, SlamStats> trackAll(
+    const sim::CameraParams& camera, const SlamParams& params, const BodyPath& path,
+    const std::vector<testing::SequenceFrame>& seq, const std::vector<ImuMeasurement>& imu) {
+  SlamSystem slam(testing::cameraModelFor(camera), params, path(0.0));
+  std::vector<FrameResult> out;
+  std::size_t k = 0;
+  for (const auto& f : seq) {
+    while (k < imu.size() && imu[k].stamp_s <= f.input.stamp_s)
+      slam.addImu(imu[k++]);
+    out.push_back(slam.track(f.input));
+  }
+  return {std::move(out), slam.stats()};
+}
+
 // Straight drive then a turn on the spot, from the scenario's start.
 core::Pose3 driveAndTurn(double t) {
   const double v = 0.3, t_drive = 6.0, w = 0.4;  // stops 1 m short of the crate
@@ -116,17 +131,7 @@ TEST(SlamSystem, ShortLossWhileTurningInPlaceIsBridgedByTheGyro) {
   const std::size_t bad0 = 30, bad1 = 33;
   for (std::size_t i = bad0; i < bad1; ++i)
     cv::flip(seq[i].input.gray.clone(), seq[i].input.gray, 1);
-  const auto run = [&](const SlamParams& p) {
-    SlamSystem slam(testing::cameraModelFor(params), p, path(0.0));
-    std::vector<FrameResult> out;
-    std::size_t k = 0;
-    for (const auto& f : seq) {
-      while (k < imu.size() && imu[k].stamp_s <= f.input.stamp_s)
-        slam.addImu(imu[k++]);
-      out.push_back(slam.track(f.input));
-    }
-    return std::make_pair(std::move(out), slam.stats());
-  };
+  const auto run = [&](const SlamParams& p) { return trackAll(params, p, path, seq, imu); };
   const auto [with, with_stats] = run({});
   int bridged = 0;
   for (std::size_t i = 0; i < with.size(); ++i) {
@@ -170,17 +175,7 @@ TEST(SlamSystem, WeakPoseThatContradictsTheGyroIsNotTrusted) {
     g(dst + cv::Point(shift, 0)).copyTo(out(dst));
     seq[i].input.gray = out;
   }
-  const auto run = [&](const SlamParams& p) {
-    SlamSystem slam(testing::cameraModelFor(params), p, path(0.0));
-    std::vector<FrameResult> out;
-    std::size_t k = 0;
-    for (const auto& f : seq) {
-      while (k < imu.size() && imu[k].stamp_s <= f.input.stamp_s)
-        slam.addImu(imu[k++]);
-      out.push_back(slam.track(f.input));
-    }
-    return std::make_pair(std::move(out), slam.stats());
-  };
+  const auto run = [&](const SlamParams& p) { return trackAll(params, p, path, seq, imu); };
   const auto maxAngleError = [&](const std::vector<FrameResult>& res, std::size_t from) {
     double worst = 0.0;
     for (std::size_t i = from; i < res.size(); ++i) {
