@@ -323,7 +323,8 @@ bool Executive::planGroundFirst(std::string& why, bool energy_takeoff_spot) {
           "there (z " +
           std::to_string(surface) + " m): fly";
     appendFlightLegs(
-        goal, energy_takeoff_spot ? takeoffSpotToward(pose_->pose.position, goal) : std::nullopt);
+        goal, energy_takeoff_spot ? takeoffSpotToward(pose_->pose.position, goal) : std::nullopt,
+        energy_takeoff_spot);
     return true;
   }
   const auto res = astar_.plan(map, pose_->pose.position.head<2>(), goal.head<2>());
@@ -348,19 +349,22 @@ bool Executive::planGroundFirst(std::string& why, bool energy_takeoff_spot) {
       why += s.str();
     }
   }
-  appendFlightLegs(goal, spot);
+  appendFlightLegs(goal, spot, energy_takeoff_spot);
   return true;
 }
 
-void Executive::appendFlightLegs(const core::Vec3& goal, std::optional<core::Vec3> morph_spot) {
+void Executive::appendFlightLegs(const core::Vec3& goal, std::optional<core::Vec3> morph_spot,
+                                 bool lowest) {
+  core::Vec3 from = pose_->pose.position;
   if (ctx_.base->status().configuration != LocomotionMode::kAir) {
     const core::Vec3 here = pose_->pose.position;
     // No spot with room nearby: morph here (the given maps' plans always have room).
     const core::Vec3 spot = morph_spot ? *morph_spot : morphSpotNear(here).value_or(here);
     if ((spot - here).head<2>().norm() > 0.05) legs_.push_back(Leg::drive(spot));
     legs_.push_back(Leg::morph(spot, LocomotionMode::kAir));
+    from = spot;
   }
-  legs_.push_back(flyLegTo(goal));
+  legs_.push_back(flyLegTo(goal, from, lowest));
 }
 
 bool Executive::mapHasUnknown() const {
@@ -376,7 +380,7 @@ double Executive::motionDeadline(double expected_s) const {
   return now() + params_.motion_timeout_factor * expected_s + params_.motion_timeout_margin_s;
 }
 
-Leg Executive::flyLegTo(const core::Vec3& goal) const {
+Leg Executive::flyLegTo(const core::Vec3& goal, const core::Vec3& from, bool lowest) const {
   // The paper: take off to a fixed height, straight line at that height, land on the target.
   // The height is above the ground, not above a raised take-off surface, but at least the
   // landing hand-over height above the take-off and landing surfaces. (From a 1.2 m platform
@@ -385,9 +389,20 @@ Leg Executive::flyLegTo(const core::Vec3& goal) const {
   Leg leg = Leg::fly(goal);
   const double base_z = pose_->pose.position.z();
   const double hop = params_.land_handover_height_m;
-  const double cruise_z =
-      std::max({ctx_.maps->costmap.groundHeight() + profile_.air.takeoff_altitude, base_z + hop,
-                goal.z() + hop});
+  double level = ctx_.maps->costmap.groundHeight() + profile_.air.takeoff_altitude;
+  if (lowest) {
+    // Clear of the known obstacles under the line by the sphere + margin (and by a little more
+    // than the flight's own obstacle check asks, so that it does not climb on the way); what is
+    // not seen yet is the flight's check to find. Saves the climb and descent the fixed height
+    // adds over a low wall (cast_arena's 1 m enclosure: 1.8 m -> about 1.65 m).
+    const double r = profile_.uas.boundingSphereRadius() + params_.flight_obstacle_margin_m;
+    const auto top = knownObstacleTop(from, goal, r, /*whole_column=*/true);
+    if (top)
+      level = *top + r + params_.flight_obstacle_margin_m * 0.25;
+    else
+      level = std::min(level, std::max(base_z, goal.z()) + hop);
+  }
+  const double cruise_z = std::max({level, base_z + hop, goal.z() + hop});
   leg.takeoff_altitude = cruise_z - base_z;
   leg.route = {{goal.x(), goal.y(), cruise_z}};
   return leg;

@@ -108,7 +108,10 @@ class Executive {
   /// takeoffSpotToward() instead of the nearest spot with room (energy-optimal's fallback).
   bool planGroundFirst(std::string& why, bool energy_takeoff_spot = false);
   bool planEnergyOptimal(std::string& why);
-  Leg flyLegTo(const core::Vec3& goal) const;
+  /// The fixed-height straight flight from `from` (x-y) to `goal`. `lowest`: at the lowest
+  /// height that keeps the UAS sphere + margin above the known obstacles under the line (but
+  /// not above the paper's height unless they need it), energy-optimal's fallback.
+  Leg flyLegTo(const core::Vec3& goal, const core::Vec3& from, bool lowest) const;
   /// Deadline of a drive or flight expected to take `expected_s`: motion_timeout_factor x it +
   /// motion_timeout_margin_s from now.
   double motionDeadline(double expected_s) const;
@@ -125,7 +128,9 @@ class Executive {
   std::optional<core::Vec3> searchMorphSpot(const core::Vec3& here, const core::Vec3* goal) const;
   /// Legs of the paper's flight: (drive to `spot`, morph,) fly; `spot` nullopt: the nearest
   /// spot with room to here (morphSpotNear), or here.
-  void appendFlightLegs(const core::Vec3& goal, std::optional<core::Vec3> spot = std::nullopt);
+  /// `lowest`: flyLegTo's lowest cruise height (energy-optimal's fallback).
+  void appendFlightLegs(const core::Vec3& goal, std::optional<core::Vec3> spot = std::nullopt,
+                        bool lowest = false);
   void startNextLeg(const std::string& reason);
   void goalReached();
   // Ground (executive_ground.cpp).
@@ -144,6 +149,10 @@ class Executive {
   void sendCarrot();
   /// Top (m) of the known-occupied voxels within the UAS sphere of the route ahead, if any.
   std::optional<double> obstacleTopAhead() const;
+  /// Top (m) of the known-occupied voxels within `r` of segment a-b; `whole_column`: within `r`
+  /// of it in x-y, at any height between the flight floor and ceiling.
+  std::optional<double> knownObstacleTop(const core::Vec3& a, const core::Vec3& b, double r,
+                                         bool whole_column) const;
   bool rerouteOverObstacle(double top_z);
 
   ExecutiveContext ctx_;

@@ -124,23 +124,35 @@ std::optional<double> Executive::obstacleTopAhead() const {
     }
     s += len;
   }
-  const auto& tree = ctx_.maps->occupancy.tree();
   std::optional<double> top;
   for (const auto& [a, b] : segs) {
-    const core::Vec3 lo = a.cwiseMin(b) - core::Vec3::Constant(r);
-    const core::Vec3 hi = a.cwiseMax(b) + core::Vec3::Constant(r);
-    const octomap::point3d ol(float(lo.x()), float(lo.y()), float(lo.z()));
-    const octomap::point3d oh(float(hi.x()), float(hi.y()), float(hi.z()));
-    for (auto it = tree.begin_leafs_bbx(ol, oh), end = tree.end_leafs_bbx(); it != end; ++it) {
-      if (!tree.isNodeOccupied(*it)) continue;
-      const core::Vec3 c(it.getX(), it.getY(), it.getZ());
-      const core::Vec3 ab = b - a;
-      const double u =
-          ab.squaredNorm() > 1e-12 ? std::clamp((c - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-      if ((a + u * ab - c).norm() > r + 0.5 * it.getSize()) continue;
-      const double z = it.getZ() + 0.5 * it.getSize();
-      top = top ? std::max(*top, z) : z;
-    }
+    if (const auto t = knownObstacleTop(a, b, r, false)) top = top ? std::max(*top, *t) : *t;
+  }
+  return top;
+}
+
+std::optional<double> Executive::knownObstacleTop(const core::Vec3& a, const core::Vec3& b,
+                                                  double r, bool whole_column) const {
+  const auto& tree = ctx_.maps->occupancy.tree();
+  core::Vec3 lo = a.cwiseMin(b) - core::Vec3::Constant(r);
+  core::Vec3 hi = a.cwiseMax(b) + core::Vec3::Constant(r);
+  if (whole_column) {
+    lo.z() = ctx_.maps->costmap.groundHeight() - 1.0;
+    hi.z() = params_.flight_ceiling_m;
+  }
+  const octomap::point3d ol(float(lo.x()), float(lo.y()), float(lo.z()));
+  const octomap::point3d oh(float(hi.x()), float(hi.y()), float(hi.z()));
+  const core::Vec3 ab = whole_column ? core::Vec3(b.x() - a.x(), b.y() - a.y(), 0.0) : b - a;
+  std::optional<double> top;
+  for (auto it = tree.begin_leafs_bbx(ol, oh), end = tree.end_leafs_bbx(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    core::Vec3 c(it.getX(), it.getY(), it.getZ());
+    if (whole_column) c.z() = a.z();
+    const double u =
+        ab.squaredNorm() > 1e-12 ? std::clamp((c - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    if ((a + u * ab - c).norm() > r + 0.5 * it.getSize()) continue;
+    const double z = it.getZ() + 0.5 * it.getSize();
+    top = top ? std::max(*top, z) : z;
   }
   return top;
 }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/logging.hpp"
+
 namespace morphnav::slam {
 namespace {
 
@@ -20,6 +22,23 @@ Matrix6d informationFrom(const Matrix6d& cov) {
 constexpr int kCovisibleVotes = 30;  ///< shared landmarks for a covisibility edge
 
 }  // namespace
+
+bool SlamSystem::Backend::confirmedByNeighbour(const SlamSystem& s, const Keyframe& kf,
+                                               std::size_t c, const RefineResult& r) const {
+  if (params.loop_confirm_m <= 0.0) return true;
+  const auto& kfs = s.keyframes_;
+  for (const std::size_t n : {c + 1, c - 1}) {
+    if (n >= kfs.size() || kfs[n].stamp_s > kf.stamp_s - params.loop_min_age_s) continue;
+    const auto rn = s.poseFromKeyframe(kf.features, n, params.loop_min_inliers);
+    if (!rn) continue;
+    const core::Pose3 diff = r.camera_pose.inverse() * rn->camera_pose;
+    const double angle =
+        2.0 * std::atan2(diff.orientation.vec().norm(), std::abs(diff.orientation.w()));
+    if (diff.position.norm() <= params.loop_confirm_m && angle <= params.loop_confirm_rad)
+      return true;
+  }
+  return false;
+}
 
 std::vector<std::size_t> SlamSystem::Backend::placeCandidates(const FrameFeatures& f) const {
   std::vector<std::size_t> out;
@@ -105,6 +124,13 @@ std::optional<LoopClosure> SlamSystem::Backend::addKeyframe(SlamSystem& s, std::
       if (in_local_map) break;  // the tracker already uses that place: nothing to close
       const auto r = s.poseFromKeyframe(kf.features, c, params.loop_min_inliers);
       if (!r) continue;
+      const double offset = (kf.pose.position - r->camera_pose.position).norm();
+      if (offset > params.loop_confirm_above_m && !confirmedByNeighbour(s, kf, c, *r)) {
+        core::logger()->debug(
+            "slam: loop candidate keyframe {} to {} (offset {:.3f} m) not confirmed by a neighbour",
+            k, c, offset);
+        continue;
+      }
       // r->camera_pose is where the old keyframe says the new one is.
       const core::Pose3 relative = kfs[c].pose.inverse() * r->camera_pose;
       graph.addEdge(static_cast<int>(c), node, relative, informationFrom(r->covariance), true);
@@ -114,6 +140,11 @@ std::optional<LoopClosure> SlamSystem::Backend::addKeyframe(SlamSystem& s, std::
         kfs[i].pose = graph.pose(static_cast<int>(i));
       closure = LoopClosure{};
       closure->correction = kf.pose * before.inverse();
+      core::logger()->debug(
+          "slam: loop closure keyframe {} (t {:.2f}) to {} (t {:.2f}), {} inliers, measured "
+          "offset {:.3f} m, correction {:.3f} m",
+          k, kf.stamp_s, c, kfs[c].stamp_s, r->inliers,
+          (before.position - r->camera_pose.position).norm(), closure->correction.position.norm());
       for (int d = -2; d <= 2; ++d) {
         const int n = static_cast<int>(c) + d;
         if (n >= 0 && n < static_cast<int>(k)) closure->neighbours.push_back(n);

@@ -22,6 +22,11 @@ struct SlamSystem::Backend {
 
   /// Keyframes that look like `f` (best first); empty until the vocabulary exists.
   std::vector<std::size_t> placeCandidates(const FrameFeatures& f) const;
+  /// A loop measurement `r` of keyframe `kf` against old keyframe `c` holds only if `kf` also
+  /// matches a neighbour of `c` (c +/- 1, as old) at the same pose within loop_confirm_m /
+  /// loop_confirm_rad: a single match can alias on repetitive texture.
+  bool confirmedByNeighbour(const SlamSystem& s, const Keyframe& kf, std::size_t c,
+                            const RefineResult& r) const;
   /// Adds keyframe `k` (already in s.keyframes_) to the graph and the database, looks for a
   /// loop; on a verified loop optimises the graph, writes the corrected poses back.
   std::optional<LoopClosure> addKeyframe(SlamSystem& s, std::size_t k,

@@ -341,16 +341,21 @@ FrameResult SlamSystem::track(const RgbdInput& frame) {
   }
   bool bridged = false;
   std::optional<core::Pose3> bridge_pose;
-  if (!r && textured && has_depth && ever_tracked_ && params_.bridge_max_s > 0.0 &&
-      frame.stamp_s - anchor_.stamp_s <= params_.bridge_max_s &&
-      anchor_.body_velocity.norm() <= params_.bridge_max_speed_mps) {
-    bridge_pose = predictFromAnchor(frame.stamp_s);
+  if (!r && ever_tracked_ && params_.bridge_max_s > 0.0) {
+    const double since_anchor = frame.stamp_s - anchor_.stamp_s;
+    const double speed = anchor_.body_velocity.norm();
+    const bool turning_in_place = params_.turn_bridge_max_s > 0.0 &&
+                                  speed <= params_.turn_bridge_max_speed_mps &&
+                                  since_anchor <= params_.turn_bridge_max_s;
+    const bool short_still = since_anchor <= params_.bridge_max_s &&
+                             speed <= params_.bridge_max_speed_mps && textured && has_depth;
+    if (short_still || turning_in_place) bridge_pose = predictFromAnchor(frame.stamp_s);
   }
   if (bridge_pose) {
     RefineResult b;
     b.ok = true;
     b.camera_pose = *bridge_pose;
-    b.inliers = static_cast<int>(f.withDepth());
+    b.inliers = has_depth ? static_cast<int>(f.withDepth()) : 0;
     b.covariance = Matrix6d::Identity() * (params_.bridge_sigma_m * params_.bridge_sigma_m);
     r = b;
     bridged = true;

@@ -70,6 +70,15 @@ struct SlamParams {
   double loop_proximity_m = 1.0;
   double loop_proximity_rad = 0.5;
   int loop_min_inliers = 40;
+  /// A loop that would move the pose more than loop_confirm_above_m is closed only when a
+  /// neighbour of the old keyframe measures the same pose within loop_confirm_m /
+  /// loop_confirm_rad (a second witness). Found on cast_arena: a 98-inlier match put the robot
+  /// 12.9 cm from where it was (its error was 2.5 cm) and the closure made it 13 cm. Small
+  /// corrections need no witness: requiring one for all cut gap_detour's closures from 37 to 3
+  /// (222 false lethal cells from the drift, and the run failed stuck). 0 m: off.
+  double loop_confirm_m = 0.03;
+  double loop_confirm_rad = 0.02;
+  double loop_confirm_above_m = 0.05;
   int relocalization_min_inliers = 30;
   /// Dead-reckoning bridge: a frame that neither tracks nor relocalizes, within bridge_max_s of
   /// the last tracked frame, while the camera moved slower than bridge_max_speed_mps, gets the
@@ -80,6 +89,14 @@ struct SlamParams {
   double bridge_max_s = 1.0;
   double bridge_max_speed_mps = 0.1;
   double bridge_sigma_m = 0.05;  ///< position sigma given to a bridged pose
+  /// Turn in place: while the camera was nearly still (anchor speed at most
+  /// turn_bridge_max_speed_mps), the bridge lasts turn_bridge_max_s, and frames without depth
+  /// or texture get the predicted pose too (they found no keyframe). Found in warehouse's
+  /// 1.2 m aisles: turning round, the shelf face stays closer than the D455's 0.4 m minimum range
+  /// for 1.5-2 s, every frame has no depth, and the robot stopped lost, facing it. Translation
+  /// error at most 0.03 m/s x 2.5 s; heading from the gyro. 0 s: off.
+  double turn_bridge_max_s = 2.5;
+  double turn_bridge_max_speed_mps = 0.03;
   /// The bridge starts from the newest frame with at least this many inliers (the last frames
   /// before a loss have few and can be off by degrees, which then turns the whole new map).
   int bridge_anchor_min_inliers = 60;

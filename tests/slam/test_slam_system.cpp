@@ -156,6 +156,41 @@ TEST(SlamSystem, ShortLossWhileTurningInPlaceIsBridgedByTheGyro) {
   EXPECT_EQ(without_stats.bridges, 0);
 }
 
+TEST(SlamSystem, TurningInPlaceThroughViewsWithoutDepthKeepsAGyroPose) {
+  const auto params = testing::testCameraParams(320, 240);
+  // As in a 1.2 m aisle: turning on the spot, 1.5 s of frames that match nothing and have no
+  // depth (a shelf face closer than the minimum range). The turn bridge carries the pose.
+  const BodyPath path = [](double t) {
+    return core::Pose3::fromXyzYaw(-3.0, -3.0, 0.0, 0.785 + 0.6 * t);
+  };
+  auto seq = testing::renderSequence(castArena(), params, path, 5.0, 15.0);
+  const auto imu = testing::imuFor(path, 5.0, 200.0);
+  const std::size_t bad0 = 30, bad1 = 52;
+  for (std::size_t i = bad0; i < bad1; ++i) {
+    cv::flip(seq[i].input.gray.clone(), seq[i].input.gray, 1);
+    seq[i].input.depth.setTo(0.0f);
+  }
+  const auto run = [&](const SlamParams& p) { return trackAll(params, p, path, seq, imu); };
+  const auto [with, with_stats] = run({});
+  int bridged = 0;
+  for (std::size_t i = 0; i < with.size(); ++i) {
+    ASSERT_TRUE(with[i].tracked()) << "lost at frame " << i;
+    const core::Pose3 err = seq[i].camera_truth.inverse() * with[i].camera_pose;
+    EXPECT_LT(err.position.norm(), 0.03) << i;
+    EXPECT_LT(Eigen::AngleAxisd(err.orientation).angle(), 0.02) << i;
+    if (with[i].status == TrackingStatus::kBridged) ++bridged;
+  }
+  EXPECT_GE(bridged, static_cast<int>(bad1 - bad0));
+  EXPECT_EQ(with_stats.tracking_losses, 0);
+  // Off: without depth the short bridge does not apply, and the frames are lost.
+  SlamParams off;
+  off.turn_bridge_max_s = 0.0;
+  const auto [without, without_stats] = run(off);
+  EXPECT_GE(without_stats.tracking_losses, 1);
+  for (std::size_t i = bad0; i < bad1; ++i)
+    EXPECT_FALSE(without[i].tracked()) << i;
+}
+
 TEST(SlamSystem, WeakPoseThatContradictsTheGyroIsNotTrusted) {
   const auto params = testing::testCameraParams(320, 240);
   // Turning on the spot; for three frames only a patch of the image is left, shifted sideways

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "mission_worlds.hpp"
 #include "stack/sim_runner.hpp"
 
 using namespace morphnav;
@@ -40,19 +41,7 @@ INSTANTIATE_TEST_SUITE_P(Shipped, EveryScenario, ::testing::ValuesIn(world::buil
 
 namespace {
 
-double maxTrajectoryZ(const std::string& csv) {
-  std::istringstream in(csv);
-  std::string line;
-  std::getline(in, line);  // header: t_s,x,y,z,...
-  double z_max = -1e9;
-  while (std::getline(in, line)) {
-    std::istringstream row(line);
-    std::string cell;
-    for (int c = 0; c <= 3 && std::getline(row, cell, ','); ++c)
-      if (c == 3) z_max = std::max(z_max, std::stod(cell));
-  }
-  return z_max;
-}
+using morphnav::testing::maxTrajectoryZ;
 
 TEST(FlightHeight, FromAPlatformTopTheFixedHeightIsAboveTheGroundNotAboveThePlatform) {
   // platform, with the robot starting on the 1.2 m top (no ramp) and a goal on the floor: the

@@ -107,6 +107,18 @@ TEST(OnlineMapMission, EnergyOptimalFliesFromTheCheapestTakeOffSpotItHasSeen) {
   // enclosure's side nearest the goal and flies a shorter hop, for less energy.
   EXPECT_LT(wp2.report.distance_air_m, gf.goals[1].report.distance_air_m - 1.0);
   EXPECT_LT(wp2.measured_j, gf.goals[1].measured_j);
+  // It flies as low as the seen wall allows, the UAS sphere + margin above the 1 m wall: lower
+  // than ground-first's fixed 1.8 m, and the sphere stays clear of the wall top (y 1.75 .. 1.85,
+  // x 0.4 .. 4.1) where it crosses.
+  const double sphere = castArena().scenario().robot.uas.boundingSphereRadius();
+  EXPECT_LT(morphnav::testing::maxTrajectoryZ(eo.trajectory_csv),
+            morphnav::testing::maxTrajectoryZ(gf.trajectory_csv) - 0.1);
+  double crossing_z = 1e9;
+  for (const auto& p : morphnav::testing::trajectoryPositions(eo.trajectory_csv))
+    if (std::abs(p.y() - 1.8) < 0.05 + sphere && p.x() > 0.4 && p.x() < 4.1 && p.z() > 0.05)
+      crossing_z = std::min(crossing_z, p.z());
+  ASSERT_LT(crossing_z, 1e9) << "no flight over the enclosure's north wall";
+  EXPECT_GE(crossing_z, 1.0 + sphere);
   std::cerr << "waypoint 2: energy-optimal " << wp2.report.distance_air_m << " m flown, "
             << wp2.measured_j << " J; ground-first " << gf.goals[1].report.distance_air_m << " m, "
             << gf.goals[1].measured_j << " J\n";
