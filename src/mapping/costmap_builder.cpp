@@ -64,7 +64,6 @@ CostmapBuilder::CostmapBuilder(const core::Aabb& area, double ground_height,
   raw_.assign(costmap_.cellCount(), kRawUnknown);
   lethal_.assign(costmap_.cellCount(), 0);
   suspect_.assign(costmap_.cellCount(), 0);
-  observed_.assign(costmap_.cellCount(), 0);
   distance_.assign(costmap_.cellCount(), edt::kInf);
 }
 
@@ -94,15 +93,10 @@ void CostmapBuilder::project(const OccupancyMap& map, const Window& w) {
                             float(z_min_));
   const octomap::point3d hi(float(o.x() + (w.x1 + 1) * res - 1e-4),
                             float(o.y() + (w.y1 + 1) * res - 1e-4), float(z_max_));
-  // Cells whose band above the mission's ground was seen free (a ray crossed it there).
-  std::vector<std::uint8_t> band_seen(static_cast<std::size_t>(wx) * wy, 0);
-  const double ground_band_lo = ground_height_ + params_.band_min;
-  const double ground_band_hi = ground_height_ + params_.band_max;
   for (auto it = tree.begin_leafs_bbx(lo, hi), end = tree.end_leafs_bbx(); it != end; ++it) {
-    const bool occupied = tree.isNodeOccupied(*it);
+    if (!tree.isNodeOccupied(*it)) continue;
     const double s = it.getSize(), h = 0.5 * s;
     const double cx = it.getX(), cy = it.getY(), cz = it.getZ();
-    if (!occupied && (cz + h <= ground_band_lo || cz - h >= ground_band_hi)) continue;
     // Cells whose centres lie in [c - h, c + h).
     const int i0 = std::max(w.x0, int(std::ceil((cx - h - o.x()) / res - 0.5 - 1e-6)));
     const int i1 = std::min(w.x1, int(std::ceil((cx + h - o.x()) / res - 0.5 - 1e-6)) - 1);
@@ -110,12 +104,7 @@ void CostmapBuilder::project(const OccupancyMap& map, const Window& w) {
     const int j1 = std::min(w.y1, int(std::ceil((cy + h - o.y()) / res - 0.5 - 1e-6)) - 1);
     for (int j = j0; j <= j1; ++j) {
       for (int i = i0; i <= i1; ++i) {
-        const int local = (j - w.y0) * wx + (i - w.x0);
-        if (occupied) {
-          spans.push_back({local, {float(cz - h), float(cz + h)}});
-        } else {
-          band_seen[local] = 1;
-        }
+        spans.push_back({(j - w.y0) * wx + (i - w.x0), {float(cz - h), float(cz + h)}});
       }
     }
   }
@@ -138,19 +127,13 @@ void CostmapBuilder::project(const OccupancyMap& map, const Window& w) {
       const std::size_t idx = costmap_.index(i, j);
       Span* b = sorted.data() + start[local];
       Span* e = sorted.data() + start[local + 1];
-      if (b != e) std::sort(b, e, [](const Span& a, const Span& c) { return a.z0 < c.z0; });
-      // Seen free in the driving band, and nothing occupied below its top: no wall goes on here
-      // (not an unseen continuation), and what lies above the band is overhead (the underside
-      // of a conveyor seen from below is not a floor).
-      const bool band_free =
-          band_seen[local] != 0 && (b == e || b->z0 >= float(ground_band_hi) - eps);
-      observed_[idx] = band_free ? 1 : 0;
-      if (b == e || band_free) {
+      if (b == e) {
         raw_[idx] = map.unknownIsFree() ? kRawFree : kRawUnknown;
         const bool ground = map.unknownIsFree() || unknownDrivable();
         costmap_.setElevation(i, j, ground ? float(ground_height_) : kNaN);
         continue;
       }
+      std::sort(b, e, [](const Span& a, const Span& c) { return a.z0 < c.z0; });
       // Lowest run.
       float r0 = b->z0, r1 = b->z1;
       Span* p = b + 1;
@@ -249,8 +232,8 @@ void CostmapBuilder::inflate(const Window& write) {
       for (int i = src.x0; i <= src.x1; ++i) {
         const std::size_t idx = costmap_.index(i, j);
         const float v = d2[std::size_t(j - e.y0) * ex + (i - e.x0)];
-        suspect_[idx] = raw_[idx] == kRawUnknown && observed_[idx] == 0 && lethal_[idx] == 0 &&
-                        v != edt::kInf && std::sqrt(v) <= lim + 1e-4f;
+        suspect_[idx] = raw_[idx] == kRawUnknown && lethal_[idx] == 0 && v != edt::kInf &&
+                        std::sqrt(v) <= lim + 1e-4f;
       }
     }
   }

@@ -10,12 +10,6 @@
 // (elevation + band_min, elevation + band_max], or when a 4-neighbour's elevation differs by
 // more than max_step (a drop-off edge or the foot of a wall). Cells without any run are unknown
 // (255), or free at the world ground height when the map says unknown space is free.
-//
-// Online maps see the floor only where a depth ray ended on it. A cell whose driving band above
-// the mission's ground was crossed by a free ray, with no occupied voxel below the band's top,
-// stays unknown (unknown_cost, ground height) but is *observed*: it never counts as the unseen
-// continuation of a wall (unknown_obstacle_extension), and occupied voxels above the band there
-// are overhead (a conveyor's underside seen from below is not a floor at its height).
 
 #include <cstdint>
 #include <limits>
@@ -105,8 +99,7 @@ class CostmapBuilder {
   Costmap2D costmap_;
   std::vector<std::uint8_t> raw_;  // per cell: 0 free, 1 lethal, 2 unknown (before steps)
   std::vector<std::uint8_t> lethal_;
-  std::vector<std::uint8_t> suspect_;   // unknown, within unknown_obstacle_extension of lethal_
-  std::vector<std::uint8_t> observed_;  // driving band seen free, nothing occupied below its top
+  std::vector<std::uint8_t> suspect_;  // unknown, within unknown_obstacle_extension of lethal_
   std::vector<float> distance_;
 };
 

@@ -361,6 +361,8 @@ void Executive::appendFlightLegs(const core::Vec3& goal, std::optional<core::Vec
     // No spot with room nearby: morph here (the given maps' plans always have room).
     const core::Vec3 spot = morph_spot ? *morph_spot : morphSpotNear(here).value_or(here);
     if ((spot - here).head<2>().norm() > 0.05) legs_.push_back(Leg::drive(spot));
+    core::logger()->debug("mission: morph spot ({:.2f}, {:.2f}) from ({:.2f}, {:.2f})", spot.x(),
+                          spot.y(), here.x(), here.y());
     legs_.push_back(Leg::morph(spot, LocomotionMode::kAir));
     from = spot;
   }

@@ -165,49 +165,6 @@ TEST(Costmap, IncrementalUpdateEqualsFullRebuild) {
   EXPECT_GT(full.lethalCells(), 100u);
 }
 
-TEST(Costmap, ABandSeenFreeIsNoUnseenWallAndWhatIsAboveItIsOverhead) {
-  // A post at cell (30, 40) seen from the east along y = 2.025 at z = 0.25: the ray's voxels
-  // east of it are free in the driving band, with no floor hit under them (as a depth ray along
-  // a shelf face sees no floor). An overhead beam (z 2.2 .. 2.5) over cells (60, 10) and
-  // (60, 20); a ray along x crosses the band under the first only.
-  OccupancyMap map(0.05);
-  PointCloud post, beam;
-  for (int k = 1; k < 10; ++k)
-    post.emplace_back(1.525f, 2.025f, 0.025f + k * 0.05f);
-  for (int k = 0; k < 6; ++k) {
-    beam.emplace_back(3.025f, 0.525f, 2.225f + k * 0.05f);
-    beam.emplace_back(3.025f, 1.025f, 2.225f + k * 0.05f);
-  }
-  map.insertOccupiedPoints(post);
-  map.insertOccupiedPoints(beam);
-  map.insertPointCloud({{1.525f, 2.025f, 0.275f}}, {2.5, 2.025, 0.275});
-  map.insertPointCloud({{3.525f, 0.525f, 0.275f}}, {2.0, 0.525, 0.275});  // 0.5 m on: 95 < 128
-  CostmapParams p;
-  p.unknown_cost = 128;
-  p.unknown_obstacle_extension = 0.3;
-  CostmapBuilder b(kArea, 0.0, p);
-  b.build(map);
-  const Costmap2D& c = b.costmap();
-  ASSERT_EQ(c.cost(30, 40), kLethalObstacle);
-  // 0.25 m east of the post, band seen free: unknown (drivable at its cost), inflated.
-  EXPECT_FALSE(b.cellKnown(35, 40));
-  EXPECT_EQ(c.cost(35, 40), std::max<int>(inflationCost(0.25, p), 128));
-  // One cell north, never seen: the post's assumed continuation.
-  EXPECT_EQ(c.cost(35, 41), kLethalObstacle);
-  // Under the beam with the band seen free: overhead, ground at 0; without: a thick run.
-  EXPECT_EQ(c.cost(60, 10), 128);
-  EXPECT_FLOAT_EQ(c.elevation(60, 10), 0.0f);
-  EXPECT_EQ(c.cost(60, 20), kLethalObstacle);
-  // Incremental updates agree with the full build.
-  CostmapBuilder inc(kArea, 0.0, p);
-  inc.build(OccupancyMap(0.05));
-  inc.update(map, core::Aabb{{1.0, 0.0, 0.0}, {3.5, 2.5, 2.6}});
-  int diff = 0;
-  for (std::size_t i = 0; i < c.cellCount(); ++i)
-    diff += inc.costmap().data()[i] != c.data()[i];
-  EXPECT_EQ(diff, 0);
-}
-
 TEST(Costmap, KnownObstaclesExtendIntoUnknownButNotIntoKnownFreeAndDoNotChain) {
   // Floor seen for x in [0.5, 1.5), a post seen at cell (30, 40) (x 1.50..1.55), nothing east
   // of it: the post's unknown surroundings within the extension become obstacle cells.

@@ -119,19 +119,32 @@ TEST(SlamSystem, BlankViewIsLostAtOnceAndRelocalizesAfterwards) {
   EXPECT_EQ(slam.stats().relocalizations, 1);
 }
 
-TEST(SlamSystem, ShortLossWhileTurningInPlaceIsBridgedByTheGyro) {
-  const auto params = testing::testCameraParams(320, 240);
-  // Turning on the spot at 0.6 rad/s; three frames whose image matches nothing (mirrored: the
-  // corners are there, with depth, but no landmark agrees) cannot track or relocalize.
-  const BodyPath path = [](double t) {
+// Turning on the spot at 0.6 rad/s for 5 s in cast_arena, 320 x 240 at 15 Hz, with the IMU.
+struct TurnInPlace {
+  sim::CameraParams params = testing::testCameraParams(320, 240);
+  BodyPath path = [](double t) {
     return core::Pose3::fromXyzYaw(-3.0, -3.0, 0.0, 0.785 + 0.6 * t);
   };
-  auto seq = testing::renderSequence(castArena(), params, path, 5.0, 15.0);
-  const auto imu = testing::imuFor(path, 5.0, 200.0);
+  std::vector<testing::SequenceFrame> seq =
+      testing::renderSequence(castArena(), params, path, 5.0, 15.0);
+  std::vector<ImuMeasurement> imu = testing::imuFor(path, 5.0, 200.0);
+  /// Frames [b, e) match nothing (mirrored: the corners are there, but no landmark agrees).
+  void mirror(std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i)
+      cv::flip(seq[i].input.gray.clone(), seq[i].input.gray, 1);
+  }
+  std::pair<std::vector<FrameResult>, SlamStats> run(const SlamParams& p) const {
+    return trackAll(params, p, path, seq, imu);
+  }
+};
+
+TEST(SlamSystem, ShortLossWhileTurningInPlaceIsBridgedByTheGyro) {
+  // Three frames whose image matches nothing cannot track or relocalize.
+  TurnInPlace turn;
   const std::size_t bad0 = 30, bad1 = 33;
-  for (std::size_t i = bad0; i < bad1; ++i)
-    cv::flip(seq[i].input.gray.clone(), seq[i].input.gray, 1);
-  const auto run = [&](const SlamParams& p) { return trackAll(params, p, path, seq, imu); };
+  turn.mirror(bad0, bad1);
+  auto& seq = turn.seq;
+  const auto run = [&](const SlamParams& p) { return turn.run(p); };
   const auto [with, with_stats] = run({});
   int bridged = 0;
   for (std::size_t i = 0; i < with.size(); ++i) {
@@ -157,20 +170,15 @@ TEST(SlamSystem, ShortLossWhileTurningInPlaceIsBridgedByTheGyro) {
 }
 
 TEST(SlamSystem, TurningInPlaceThroughViewsWithoutDepthKeepsAGyroPose) {
-  const auto params = testing::testCameraParams(320, 240);
-  // As in a 1.2 m aisle: turning on the spot, 1.5 s of frames that match nothing and have no
-  // depth (a shelf face closer than the minimum range). The turn bridge carries the pose.
-  const BodyPath path = [](double t) {
-    return core::Pose3::fromXyzYaw(-3.0, -3.0, 0.0, 0.785 + 0.6 * t);
-  };
-  auto seq = testing::renderSequence(castArena(), params, path, 5.0, 15.0);
-  const auto imu = testing::imuFor(path, 5.0, 200.0);
+  // As in a 1.2 m aisle: 1.5 s of frames that match nothing and have no depth (a shelf face
+  // closer than the minimum range). The turn bridge carries the pose.
+  TurnInPlace turn;
   const std::size_t bad0 = 30, bad1 = 52;
-  for (std::size_t i = bad0; i < bad1; ++i) {
-    cv::flip(seq[i].input.gray.clone(), seq[i].input.gray, 1);
-    seq[i].input.depth.setTo(0.0f);
-  }
-  const auto run = [&](const SlamParams& p) { return trackAll(params, p, path, seq, imu); };
+  turn.mirror(bad0, bad1);
+  for (std::size_t i = bad0; i < bad1; ++i)
+    turn.seq[i].input.depth.setTo(0.0f);
+  const auto& seq = turn.seq;
+  const auto run = [&](const SlamParams& p) { return turn.run(p); };
   const auto [with, with_stats] = run({});
   int bridged = 0;
   for (std::size_t i = 0; i < with.size(); ++i) {
