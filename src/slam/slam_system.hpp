@@ -94,8 +94,9 @@ struct SlamParams {
   /// or texture get the predicted pose too (they found no keyframe). Found in warehouse's
   /// 1.2 m aisles: turning round, the shelf face stays closer than the D455's 0.4 m minimum range
   /// for 1.5-2 s, every frame has no depth, and the robot stopped lost, facing it. Translation
-  /// error at most 0.03 m/s x 2.5 s; heading from the gyro. 0 s: off.
-  double turn_bridge_max_s = 2.5;
+  /// error at most 0.03 m/s x 2.5 s; heading from the gyro. 0 s: off, the default: at 2.5 s,
+  /// energy-optimal on cast_arena (the demo) aborted localization_lost at t = 51 s.
+  double turn_bridge_max_s = 0.0;
   double turn_bridge_max_speed_mps = 0.03;
   /// The bridge starts from the newest frame with at least this many inliers (the last frames
   /// before a loss have few and can be off by degrees, which then turns the whole new map).

@@ -179,7 +179,9 @@ TEST(SlamSystem, TurningInPlaceThroughViewsWithoutDepthKeepsAGyroPose) {
     turn.seq[i].input.depth.setTo(0.0f);
   const auto& seq = turn.seq;
   const auto run = [&](const SlamParams& p) { return turn.run(p); };
-  const auto [with, with_stats] = run({});
+  SlamParams on;
+  on.turn_bridge_max_s = 2.5;
+  const auto [with, with_stats] = run(on);
   int bridged = 0;
   for (std::size_t i = 0; i < with.size(); ++i) {
     ASSERT_TRUE(with[i].tracked()) << "lost at frame " << i;
@@ -190,10 +192,8 @@ TEST(SlamSystem, TurningInPlaceThroughViewsWithoutDepthKeepsAGyroPose) {
   }
   EXPECT_GE(bridged, static_cast<int>(bad1 - bad0));
   EXPECT_EQ(with_stats.tracking_losses, 0);
-  // Off: without depth the short bridge does not apply, and the frames are lost.
-  SlamParams off;
-  off.turn_bridge_max_s = 0.0;
-  const auto [without, without_stats] = run(off);
+  // Off (the default): without depth the short bridge does not apply, and the frames are lost.
+  const auto [without, without_stats] = run({});
   EXPECT_GE(without_stats.tracking_losses, 1);
   for (std::size_t i = bad0; i < bad1; ++i)
     EXPECT_FALSE(without[i].tracked()) << i;
