@@ -322,10 +322,9 @@ bool Executive::planGroundFirst(std::string& why, bool energy_takeoff_spot) {
           " m is not on the drivable surface the map has "
           "there (z " +
           std::to_string(surface) + " m): fly";
-    appendFlightLegs(
+    return appendFlightLegs(
         goal, energy_takeoff_spot ? takeoffSpotToward(pose_->pose.position, goal) : std::nullopt,
-        energy_takeoff_spot);
-    return true;
+        energy_takeoff_spot, why);
   }
   const auto res = astar_.plan(map, pose_->pose.position.head<2>(), goal.head<2>());
   if (res.ok()) {
@@ -349,24 +348,32 @@ bool Executive::planGroundFirst(std::string& why, bool energy_takeoff_spot) {
       why += s.str();
     }
   }
-  appendFlightLegs(goal, spot, energy_takeoff_spot);
-  return true;
+  return appendFlightLegs(goal, spot, energy_takeoff_spot, why);
 }
 
-void Executive::appendFlightLegs(const core::Vec3& goal, std::optional<core::Vec3> morph_spot,
-                                 bool lowest) {
+bool Executive::appendFlightLegs(const core::Vec3& goal, std::optional<core::Vec3> morph_spot,
+                                 bool lowest, std::string& why) {
+  std::vector<Leg> legs;
   core::Vec3 from = pose_->pose.position;
   if (ctx_.base->status().configuration != LocomotionMode::kAir) {
     const core::Vec3 here = pose_->pose.position;
     // No spot with room nearby: morph here (the given maps' plans always have room).
     const core::Vec3 spot = morph_spot ? *morph_spot : morphSpotNear(here).value_or(here);
-    if ((spot - here).head<2>().norm() > 0.05) legs_.push_back(Leg::drive(spot));
+    if ((spot - here).head<2>().norm() > 0.05) legs.push_back(Leg::drive(spot));
     core::logger()->debug("mission: morph spot ({:.2f}, {:.2f}) from ({:.2f}, {:.2f})", spot.x(),
                           spot.y(), here.x(), here.y());
-    legs_.push_back(Leg::morph(spot, LocomotionMode::kAir));
+    legs.push_back(Leg::morph(spot, LocomotionMode::kAir));
     from = spot;
   }
-  legs_.push_back(flyLegTo(goal, from, lowest));
+  std::string blocked;
+  const auto fly = flyLegTo(goal, from, lowest, blocked);
+  if (!fly) {
+    why += "; refused: " + blocked;
+    return false;
+  }
+  legs.push_back(*fly);
+  legs_.insert(legs_.end(), legs.begin(), legs.end());
+  return true;
 }
 
 bool Executive::mapHasUnknown() const {
@@ -382,7 +389,8 @@ double Executive::motionDeadline(double expected_s) const {
   return now() + params_.motion_timeout_factor * expected_s + params_.motion_timeout_margin_s;
 }
 
-Leg Executive::flyLegTo(const core::Vec3& goal, const core::Vec3& from, bool lowest) const {
+std::optional<Leg> Executive::flyLegTo(const core::Vec3& goal, const core::Vec3& from, bool lowest,
+                                       std::string& blocked) const {
   // The paper: take off to a fixed height, straight line at that height, land on the target.
   // The height is above the ground, not above a raised take-off surface, but at least the
   // landing hand-over height above the take-off and landing surfaces. (From a 1.2 m platform
@@ -392,21 +400,48 @@ Leg Executive::flyLegTo(const core::Vec3& goal, const core::Vec3& from, bool low
   const double base_z = pose_->pose.position.z();
   const double hop = params_.land_handover_height_m;
   double level = ctx_.maps->costmap.groundHeight() + profile_.air.takeoff_altitude;
+  // The level leg clears the known obstacles under the line by the sphere + margin (and by a
+  // little more than the flight's own obstacle check asks, so that it does not climb on the
+  // way); what is not seen yet is the flight's check to find. `lowest` flies no higher: it
+  // saves the climb and descent the fixed height adds over a low wall (cast_arena's 1 m
+  // enclosure: 1.8 m -> about 1.7 m).
+  const double r = profile_.uas.boundingSphereRadius() + params_.flight_obstacle_margin_m;
+  const auto top = knownObstacleTop(from, goal, r, /*whole_column=*/true);
+  const double over_top = top ? *top + r + params_.flight_obstacle_margin_m * 0.25 : -1e9;
   if (lowest) {
-    // Clear of the known obstacles under the line by the sphere + margin (and by a little more
-    // than the flight's own obstacle check asks, so that it does not climb on the way); what is
-    // not seen yet is the flight's check to find. Saves the climb and descent the fixed height
-    // adds over a low wall (cast_arena's 1 m enclosure: 1.8 m -> about 1.65 m).
-    const double r = profile_.uas.boundingSphereRadius() + params_.flight_obstacle_margin_m;
-    const auto top = knownObstacleTop(from, goal, r, /*whole_column=*/true);
-    if (top)
-      level = *top + r + params_.flight_obstacle_margin_m * 0.25;
-    else
-      level = std::min(level, std::max(base_z, goal.z()) + hop);
+    level = top ? over_top : std::min(level, std::max(base_z, goal.z()) + hop);
+  } else {
+    level = std::max(level, over_top);
   }
   const double cruise_z = std::max({level, base_z + hop, goal.z() + hop});
+  // The whole flight against the map, not the level leg alone: the climb above the take-off
+  // spot and the descent to the hand-over point above the target, by the UAS sphere (a roof
+  // over the target blocks the descent at any height; the paper's policy used to press against
+  // it until the flight timed out).
+  const double sphere = profile_.uas.boundingSphereRadius();
+  const auto blockedBy = [&](const core::Vec3& a, const core::Vec3& b, const char* what) {
+    const auto t = knownObstacleTop(a, b, sphere, /*whole_column=*/false);
+    if (!t) return false;
+    std::ostringstream s;
+    s << std::fixed << std::setprecision(2) << "the " << what
+      << " of the straight flight meets a known obstacle (top " << *t << " m)";
+    blocked = s.str();
+    return true;
+  };
+  const core::Vec3 climb0(from.x(), from.y(), base_z + hop), climb1(from.x(), from.y(), cruise_z);
+  const core::Vec3 over(goal.x(), goal.y(), cruise_z), handover(goal.x(), goal.y(), goal.z() + hop);
+  if (cruise_z > params_.flight_ceiling_m) {
+    std::ostringstream s;
+    s << std::fixed << std::setprecision(2) << "the straight flight would need " << cruise_z
+      << " m, above the flight ceiling (" << params_.flight_ceiling_m << " m)";
+    blocked = s.str();
+    return std::nullopt;
+  }
+  if (blockedBy(climb0, climb1, "climb") || blockedBy(over, handover, "descent")) {
+    return std::nullopt;
+  }
   leg.takeoff_altitude = cruise_z - base_z;
-  leg.route = {{goal.x(), goal.y(), cruise_z}};
+  leg.route = {over};
   return leg;
 }
 
@@ -434,9 +469,9 @@ bool Executive::planEnergyOptimal(std::string& why) {
     // air, has no plan yet: decide as the paper does (drive if the ground planner finds a path,
     // else the fixed-height straight flight) and plan again at the next goal.
     std::string paper_why;
-    planGroundFirst(paper_why, /*energy_takeoff_spot=*/true);
+    const bool ok = planGroundFirst(paper_why, /*energy_takeoff_spot=*/true);
     why += "; not decidable on the known map, the paper's policy: " + paper_why;
-    return true;
+    return ok;
   }
   for (const auto& s : plan.segments) {
     if (s.waypoints.empty()) continue;

@@ -108,10 +108,13 @@ class Executive {
   /// takeoffSpotToward() instead of the nearest spot with room (energy-optimal's fallback).
   bool planGroundFirst(std::string& why, bool energy_takeoff_spot = false);
   bool planEnergyOptimal(std::string& why);
-  /// The fixed-height straight flight from `from` (x-y) to `goal`. `lowest`: at the lowest
-  /// height that keeps the UAS sphere + margin above the known obstacles under the line (but
-  /// not above the paper's height unless they need it), energy-optimal's fallback.
-  Leg flyLegTo(const core::Vec3& goal, const core::Vec3& from, bool lowest) const;
+  /// The fixed-height straight flight from `from` (x-y) to `goal`, at the paper's height or
+  /// higher where known obstacles under the line need it (the UAS sphere + margin above them);
+  /// `lowest`: at the lowest such height (energy-optimal's fallback). nullopt, with `blocked`
+  /// saying why, when the climb or the descent meets a known obstacle (a roof) or the height
+  /// would pass the flight ceiling.
+  std::optional<Leg> flyLegTo(const core::Vec3& goal, const core::Vec3& from, bool lowest,
+                              std::string& blocked) const;
   /// Deadline of a drive or flight expected to take `expected_s`: motion_timeout_factor x it +
   /// motion_timeout_margin_s from now.
   double motionDeadline(double expected_s) const;
@@ -128,9 +131,10 @@ class Executive {
   std::optional<core::Vec3> searchMorphSpot(const core::Vec3& here, const core::Vec3* goal) const;
   /// Legs of the paper's flight: (drive to `spot`, morph,) fly; `spot` nullopt: the nearest
   /// spot with room to here (morphSpotNear), or here.
-  /// `lowest`: flyLegTo's lowest cruise height (energy-optimal's fallback).
-  void appendFlightLegs(const core::Vec3& goal, std::optional<core::Vec3> spot = std::nullopt,
-                        bool lowest = false);
+  /// `lowest`: flyLegTo's lowest cruise height (energy-optimal's fallback). False (no legs
+  /// added, `why` extended) when flyLegTo refuses the flight.
+  bool appendFlightLegs(const core::Vec3& goal, std::optional<core::Vec3> spot, bool lowest,
+                        std::string& why);
   void startNextLeg(const std::string& reason);
   void goalReached();
   // Ground (executive_ground.cpp).

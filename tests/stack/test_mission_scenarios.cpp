@@ -69,3 +69,68 @@ TEST(FlightHeight, FromAPlatformTopTheFixedHeightIsAboveTheGroundNotAboveThePlat
 }
 
 }  // namespace
+
+namespace {
+
+// A goal inside a closed box with a roof (walls 1 m, roof 1.2 .. 1.3 m over the whole box).
+stack::MissionWorld& roofedBoxWorld() {
+  static stack::MissionWorld w([] {
+    world::Scenario sc;
+    sc.name = "roofed_box";
+    sc.world = world::World({{-2.0, -3.0, 0.0}, {7.0, 3.0, 4.0}}, 0.0,
+                            {world::Solid::box({3.0, 0.0, 0.5}, {0.1, 2.0, 1.0}),
+                             world::Solid::box({5.0, 0.0, 0.5}, {0.1, 2.0, 1.0}),
+                             world::Solid::box({4.0, -1.0, 0.5}, {2.1, 0.1, 1.0}),
+                             world::Solid::box({4.0, 1.0, 0.5}, {2.1, 0.1, 1.0}),
+                             world::Solid::box({4.0, 0.0, 1.25}, {2.2, 2.2, 0.1})});
+    sc.robot = robot::builtinM4Profile();
+    sc.start = core::Pose3::fromXyzYaw(0.0, 0.0, 0.0, 0.0);
+    sc.goals = {{"inside_the_box", {4.0, 0.0, 0.0}}};
+    return sc;
+  }());
+  return w;
+}
+
+TEST(StraightFlight, TheWholeFlightIsCheckedAndARoofOverTheGoalIsRefusedBeforeTakeOff) {
+  // No ground path into the box and no way down through its roof: the paper's policy refuses
+  // the flight before take-off, naming the blocked descent (it used to take off, press against
+  // the roof and time out in the air). Energy-optimal finds no plan either.
+  for (const auto policy : {mission::Policy::kGroundFirst, mission::Policy::kEnergyOptimal}) {
+    stack::RunOptions opt;
+    opt.policy = policy;
+    const auto r = stack::runSimMission(roofedBoxWorld(), opt);
+    EXPECT_NE(r.outcome, "success");
+    EXPECT_EQ(r.collisions, 0);
+    EXPECT_TRUE(r.sim_failures.empty());
+    EXPECT_FALSE(r.final_armed);
+    ASSERT_EQ(r.goals.size(), 1u);
+    EXPECT_EQ(r.goals[0].report.distance_air_m, 0.0);
+    EXPECT_LT(r.measuredTotal(), 500.0);
+    if (policy == mission::Policy::kGroundFirst) {
+      const bool named = std::any_of(r.transitions.begin(), r.transitions.end(), [](const auto& t) {
+        return t.reason.find("descent of the straight flight meets a known obstacle") !=
+               std::string::npos;
+      });
+      EXPECT_TRUE(named);
+    }
+  }
+}
+
+// The same box without the roof: the level leg is raised over the walls it knows only where
+// they need it, and the flight goes in.
+TEST(StraightFlight, WithoutTheRoofTheSameFlightGoesIn) {
+  world::Scenario sc = roofedBoxWorld().scenario();
+  auto solids = sc.world.solids();
+  solids.pop_back();  // the roof
+  sc.world = world::World(sc.world.bounds(), 0.0, solids);
+  stack::MissionWorld open(sc);
+  stack::RunOptions opt;
+  opt.policy = mission::Policy::kGroundFirst;
+  const auto r = stack::runSimMission(open, opt);
+  EXPECT_EQ(r.outcome, "success");
+  EXPECT_EQ(r.collisions, 0);
+  ASSERT_EQ(r.goals.size(), 1u);
+  EXPECT_GT(r.goals[0].report.distance_air_m, 0.0);
+}
+
+}  // namespace
