@@ -6,6 +6,7 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "mission/mission_types.hpp"
 #include "planning/grid_astar.hpp"
 #include "planning/multimodal_planner.hpp"
 
@@ -71,14 +72,24 @@ nlohmann::json paperPolicy(const world::Scenario& sc, const mapping::ScenarioMap
   const double energy =
       e.transitionCost(robot::LocomotionMode::kGround, robot::LocomotionMode::kAir) +
       e.flyingEdgeCost(from, up) + e.flyingEdgeCost(up, over) + e.flyingEdgeCost(over, to);
-  const bool clear = mm.context().air->motionValid(up, over);
+  // The whole flight, not the level leg alone: the climb from the hand-over height above the
+  // take-off point and the descent to it above the target too (a roof over the target).
+  const double hop = mission::ExecutiveParams{}.land_handover_height_m;
+  const auto& air = *mm.context().air;
+  const bool climb = air.motionValid(from + core::Vec3(0, 0, hop), up);
+  const bool level = air.motionValid(up, over);
+  const bool descent = air.motionValid(over, to + core::Vec3(0, 0, hop));
+  const bool clear = climb && level && descent;
+  const char* note = clear    ? "straight flight at the fixed height is clear"
+                     : !climb ? "the climb of the straight flight hits an obstacle (UAS sphere)"
+                     : !level ? "straight flight at the fixed height hits an obstacle (UAS sphere)"
+                              : "the descent of the straight flight hits an obstacle (UAS sphere)";
   return {{"mode", "air"},
           {"feasible", clear},
           {"altitude_m", h},
           {"length_m", (up - from).norm() + (over - up).norm() + (to - over).norm()},
           {"energy_j", energy},
-          {"note", clear ? "straight flight at the fixed height is clear"
-                         : "straight flight at the fixed height hits an obstacle (UAS sphere)"}};
+          {"note", note}};
 }
 
 core::Vec3 pointArg(const std::string& text, const std::string& option) {

@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
 #include <nlohmann/json.hpp>
 
 #include "../support/run_process.hpp"
@@ -49,4 +54,36 @@ TEST(CliPlanGround, ImpossibleGoalsAndBadInput) {
   r = runCommand(kExe + " plan-ground no_such_scenario");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("no_such_scenario"), std::string::npos) << r.err;
+}
+
+// `morphnav plan`'s comparison line for the paper's policy checks the whole straight flight:
+// with the goal inside a box roofed at 1.0 .. 1.1 m the level leg at the fixed 1.8 m is clear
+// (the UAS sphere passes over the roof), but the descent is not (it said "clear" before).
+TEST(CliPlan, PaperPolicyComparisonChecksTheDescentUnderARoof) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("morphnav_roof_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "roofed_box.yaml";
+  std::ofstream(file) << R"(scenario: {name: roofed_box, robot: m4}
+world:
+  bounds_m: {min: [-2.0, -3.0, 0.0], max: [7.0, 3.0, 4.0]}
+  ground_height_m: 0.0
+  obstacles:
+    - {name: west, center_m: [3.0, 0.0], size_m: [0.1, 2.0, 1.0]}
+    - {name: east, center_m: [5.0, 0.0], size_m: [0.1, 2.0, 1.0]}
+    - {name: south, center_m: [4.0, -1.0], size_m: [2.1, 0.1, 1.0]}
+    - {name: north, center_m: [4.0, 1.0], size_m: [2.1, 0.1, 1.0]}
+    - {name: roof, center_m: [4.0, 0.0], size_m: [2.2, 2.2, 0.1], base_m: 1.0}
+start: {position_m: [0.0, 0.0], yaw_rad: 0.0}
+goals:
+  - {name: inside, position_m: [4.0, 0.0]}
+)";
+  const auto r = runCommand(kExe + " plan " + file.string() + " --json");
+  std::filesystem::remove_all(dir);
+  const auto doc = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(doc.contains("compare") && doc["compare"].contains("paper_policy")) << r.out;
+  const auto& paper = doc["compare"]["paper_policy"];
+  EXPECT_EQ(paper["mode"], "air");
+  EXPECT_FALSE(paper["feasible"].get<bool>());
+  EXPECT_NE(paper["note"].get<std::string>().find("descent"), std::string::npos) << paper;
 }
