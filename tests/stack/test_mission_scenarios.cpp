@@ -43,6 +43,18 @@ namespace {
 
 using morphnav::testing::maxTrajectoryZ;
 
+// Ground-first on `world`: its one goal reached by a flight, without collisions.
+stack::RunResult groundFirstFlight(stack::MissionWorld& world) {
+  stack::RunOptions opt;
+  opt.policy = mission::Policy::kGroundFirst;
+  stack::RunResult r = stack::runSimMission(world, opt);
+  EXPECT_EQ(r.outcome, "success");
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_EQ(r.goals.size(), 1u);
+  EXPECT_GT(r.goals.empty() ? 0.0 : r.goals[0].report.distance_air_m, 0.0);
+  return r;
+}
+
 TEST(FlightHeight, FromAPlatformTopTheFixedHeightIsAboveTheGroundNotAboveThePlatform) {
   // platform, with the robot starting on the 1.2 m top (no ramp) and a goal on the floor: the
   // paper's policy flies at its fixed height above the ground (1.8 m), not 1.8 m above the top
@@ -56,13 +68,7 @@ TEST(FlightHeight, FromAPlatformTopTheFixedHeightIsAboveTheGroundNotAboveThePlat
   yaml = yaml.substr(0, goals) + "goals:\n  - {name: floor, position_m: [-1.0, 2.0]}\n";
   stack::MissionWorld world(
       world::loadScenario(core::ConfigNode::loadString(yaml, "platform_top_start"), "."));
-  stack::RunOptions opt;
-  opt.policy = mission::Policy::kGroundFirst;
-  const auto r = stack::runSimMission(world, opt);
-  EXPECT_EQ(r.outcome, "success");
-  EXPECT_EQ(r.collisions, 0);
-  ASSERT_EQ(r.goals.size(), 1u);
-  EXPECT_GT(r.goals[0].report.distance_air_m, 0.0);  // it flew: no ramp down
+  const auto r = groundFirstFlight(world);  // it flies: no ramp down
   const double z_max = maxTrajectoryZ(r.trajectory_csv);
   EXPECT_GT(z_max, 1.6);
   EXPECT_LT(z_max, 2.1);  // 1.8 m above the floor (+ overshoot), not 3.0 m
@@ -124,13 +130,7 @@ TEST(StraightFlight, WithoutTheRoofTheSameFlightGoesIn) {
   solids.pop_back();  // the roof
   sc.world = world::World(sc.world.bounds(), 0.0, solids);
   stack::MissionWorld open(sc);
-  stack::RunOptions opt;
-  opt.policy = mission::Policy::kGroundFirst;
-  const auto r = stack::runSimMission(open, opt);
-  EXPECT_EQ(r.outcome, "success");
-  EXPECT_EQ(r.collisions, 0);
-  ASSERT_EQ(r.goals.size(), 1u);
-  EXPECT_GT(r.goals[0].report.distance_air_m, 0.0);
+  groundFirstFlight(open);
 }
 
 }  // namespace
