@@ -154,7 +154,7 @@ class Executive {
   /// Top (m) of the known-occupied voxels within the UAS sphere of the route ahead, if any.
   std::optional<double> obstacleTopAhead() const;
   /// Top (m) of the known-occupied voxels within `r` of segment a-b; `whole_column`: within `r`
-  /// of it in x-y, at any height between the flight floor and ceiling.
+  /// of it in x-y, at any height from 1 m below the ground up to the flight ceiling.
   std::optional<double> knownObstacleTop(const core::Vec3& a, const core::Vec3& b, double r,
                                          bool whole_column) const;
   bool rerouteOverObstacle(double top_z);

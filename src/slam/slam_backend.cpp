@@ -32,9 +32,8 @@ bool SlamSystem::Backend::confirmedByNeighbour(const SlamSystem& s, const Keyfra
     const auto rn = s.poseFromKeyframe(kf.features, n, params.loop_min_inliers);
     if (!rn) continue;
     const core::Pose3 diff = r.camera_pose.inverse() * rn->camera_pose;
-    const double angle =
-        2.0 * std::atan2(diff.orientation.vec().norm(), std::abs(diff.orientation.w()));
-    if (diff.position.norm() <= params.loop_confirm_m && angle <= params.loop_confirm_rad)
+    if (diff.position.norm() <= params.loop_confirm_m &&
+        rotationAngle(diff.orientation) <= params.loop_confirm_rad)
       return true;
   }
   return false;
@@ -108,8 +107,7 @@ std::optional<LoopClosure> SlamSystem::Backend::addKeyframe(SlamSystem& s, std::
     for (int e = 0; e < max_entry; ++e) {
       const auto c = static_cast<std::size_t>(entry_keyframe[static_cast<std::size_t>(e)]);
       const core::Pose3 rel = kfs[c].pose.inverse() * kf.pose;
-      const double angle =
-          2.0 * std::atan2(rel.orientation.vec().norm(), std::abs(rel.orientation.w()));
+      const double angle = rotationAngle(rel.orientation);
       const double d = rel.position.norm();
       if (d < params.loop_proximity_m && angle < params.loop_proximity_rad) near.emplace_back(d, c);
     }
@@ -143,8 +141,8 @@ std::optional<LoopClosure> SlamSystem::Backend::addKeyframe(SlamSystem& s, std::
       core::logger()->debug(
           "slam: loop closure keyframe {} (t {:.2f}) to {} (t {:.2f}), {} inliers, measured "
           "offset {:.3f} m, correction {:.3f} m",
-          k, kf.stamp_s, c, kfs[c].stamp_s, r->inliers,
-          (before.position - r->camera_pose.position).norm(), closure->correction.position.norm());
+          k, kf.stamp_s, c, kfs[c].stamp_s, r->inliers, offset,
+          closure->correction.position.norm());
       for (int d = -2; d <= 2; ++d) {
         const int n = static_cast<int>(c) + d;
         if (n >= 0 && n < static_cast<int>(k)) closure->neighbours.push_back(n);

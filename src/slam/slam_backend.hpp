@@ -2,6 +2,7 @@
 // SlamSystem's back end: the keyframe pose graph (Ceres), the bag-of-words place database and
 // loop closure. Private to the SLAM (included by slam_system.cpp and slam_backend.cpp only).
 
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -11,6 +12,11 @@
 #include "slam/slam_system.hpp"
 
 namespace morphnav::slam {
+
+/// Angle (rad) of the rotation `q`, in [0, pi].
+inline double rotationAngle(const core::Quat& q) {
+  return 2.0 * std::atan2(q.vec().norm(), std::abs(q.w()));
+}
 
 struct LoopClosure {
   core::Pose3 correction;       ///< corrected newest keyframe pose * old pose^-1

@@ -20,10 +20,6 @@ double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-double rotationAngle(const core::Quat& q) {
-  return 2.0 * std::atan2(q.vec().norm(), std::abs(q.w()));
-}
-
 }  // namespace
 
 const char* toString(TrackingStatus s) {
