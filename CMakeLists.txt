@@ -21,7 +21,7 @@ include(cmake/Dependencies.cmake)
 
 # Folders follow the data flow: sense -> map -> plan -> execute -> act.
 # Each folder is one library target morphnav::<folder>; a folder that does not exist yet is skipped.
-set(MORPHNAV_FOLDERS core robot world mapping planning control slam drivers sim mission stack bridge)
+set(MORPHNAV_FOLDERS core robot world mapping planning control slam drivers sim mission bridge stack)
 foreach(folder IN LISTS MORPHNAV_FOLDERS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${folder}/CMakeLists.txt)
     add_subdirectory(src/${folder})

@@ -11,6 +11,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "core/clock.hpp"
+#include "stack/run_report.hpp"
 #include "stack/run_summary.hpp"
 #include "stack/sim_runner.hpp"
 
@@ -40,6 +41,17 @@ void registerDemoCommand(CLI::App& app, int& exit_code) {
                                                      mission::Policy::kEnergyOptimal};
       std::vector<stack::RunResult> runs(policies.size()), omniscient;
       std::vector<stack::RunOptions> opts(policies.size());
+      if (!out->empty()) {
+        // Checked before the missions: each run's log is written while it runs.
+        for (const auto p : policies) {
+          const auto dir = std::filesystem::path(*out) / std::string(mission::policyName(p));
+          try {
+            stack::prepareRunDirectory(dir);
+          } catch (const std::runtime_error& e) {
+            throw InputError(std::string("--out: ") + e.what());
+          }
+        }
+      }
       for (std::size_t i = 0; i < policies.size(); ++i) {
         opts[i].policy = policies[i];
         if (*full) {
@@ -48,6 +60,10 @@ void registerDemoCommand(CLI::App& app, int& exit_code) {
           opts[i].perception = stack::Perception::kSlam;
           opts[i].map = stack::MapSource::kOnline;
         }
+        // The log of the run that fills the run directory (the full-stack one by default).
+        if (!out->empty())
+          opts[i].log_path = std::filesystem::path(*out) /
+                             std::string(mission::policyName(policies[i])) / "log.mcap";
       }
       if (*full) {
         // The full-stack missions are independent (own simulator, links, SLAM, live map and
@@ -74,6 +90,11 @@ void registerDemoCommand(CLI::App& app, int& exit_code) {
       if (!out->empty()) {
         for (const auto& r : runs)
           stack::writeRunDirectory(r, std::string(*out) + "/" + r.policy);
+        std::vector<const stack::RunResult*> both;
+        for (const auto& r : runs)
+          both.push_back(&r);
+        stack::writeReport(std::filesystem::path(*out) / "report.html",
+                           "morphnav demo - cast_arena", both);
       }
       const double total_wall = wall.now();
       int code = kExitOk;

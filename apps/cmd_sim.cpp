@@ -85,7 +85,7 @@ void registerSimCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("scenario", args->scenario, "builtin name or scenario file")->required();
   cmd->add_option("--policy", args->policy, "ground-first | energy-optimal")->capture_default_str();
   cmd->add_option("--seed", args->seed, "simulation seed")->capture_default_str();
-  cmd->add_option("--out", args->out, "run directory (summary.json, trajectory.csv, slam.csv)");
+  cmd->add_option("--out", args->out, "run directory (summary.json, trajectory.csv, slam.csv, log.mcap, report.html)");
   cmd->add_option("--faults", args->faults,
                   "e.g. fc_mute@air+5,mcu_cut@20,loc_drop@10,battery=0.19,jam_joint=0");
   cmd->add_option("--perception", args->perception,
@@ -133,6 +133,15 @@ void registerSimCommand(CLI::App& app, int& exit_code) {
         throw InputError(std::string("--faults: ") + e.what());
       }
       stack::MissionWorld world(loadScenarioArg(args->scenario));
+      if (!args->out.empty()) {
+        // Checked before the mission: the log is written while it runs.
+        try {
+          stack::prepareRunDirectory(args->out);
+        } catch (const std::runtime_error& e) {
+          throw InputError(std::string("--out: ") + e.what());
+        }
+        opt.log_path = std::filesystem::path(args->out) / "log.mcap";
+      }
       const stack::RunResult r = stack::runSimMission(world, opt);
       if (!args->out.empty()) stack::writeRunDirectory(r, args->out);
       if (args->json) {

@@ -88,6 +88,15 @@ class Executive {
   /// "success" | "aborted:<reason>" | "failed:<reason>" (empty while running).
   const std::string& outcome() const { return outcome_; }
   int morphCount() const { return morphs_; }
+  // For logs and reports (read-only views of the plan being executed).
+  /// The legs planned for the current goal, and the index of the one being executed.
+  const std::vector<Leg>& legs() const { return legs_; }
+  std::size_t legIndex() const { return leg_index_; }
+  /// The grid A* path of the drive leg being executed (map x-y), empty when not driving.
+  const std::vector<core::Vec2>& drivePath() const { return drive_path_; }
+  /// What the robot is told to reach now: the flight setpoint last sent (flying, landing) or
+  /// the drive leg's end point (driving); nullopt in the other states.
+  std::optional<core::Vec3> reference() const;
 
  private:
   double now() const { return ctx_.clock->now(); }
@@ -211,6 +220,7 @@ class Executive {
   int cmd_stage_ = 0;
   double surface_z_ = 0.0;  ///< take-off surface height
   std::vector<core::Vec3> carrot_path_;
+  std::optional<core::Vec3> carrot_sent_;  ///< the flight setpoint last sent (reference())
   double carrot_s_ = 0.0, carrot_length_ = 0.0;
   double carrot_last_s_ = 0.0;
   bool land_sent_ = false;

@@ -97,12 +97,28 @@ void Executive::sendCarrot() {
     const double len = d.norm();
     if (s <= len || i + 1 == carrot_path_.size()) {
       const double f = len > 1e-9 ? std::min(1.0, s / len) : 1.0;
-      ctx_.fc->goTo(carrot_path_[i - 1] + f * d, std::nullopt);
+      carrot_sent_ = carrot_path_[i - 1] + f * d;
+      ctx_.fc->goTo(*carrot_sent_, std::nullopt);
       return;
     }
     s -= len;
   }
-  ctx_.fc->goTo(carrot_path_.back(), std::nullopt);
+  carrot_sent_ = carrot_path_.back();
+  ctx_.fc->goTo(*carrot_sent_, std::nullopt);
+}
+
+std::optional<core::Vec3> Executive::reference() const {
+  switch (state_) {
+    case State::kDriving:
+      return drive_target_;
+    case State::kFlying:
+    case State::kLanding:
+      return carrot_sent_;
+    case State::kHolding:
+      return hold_in_air_ ? hold_point_ : std::nullopt;
+    default:
+      return std::nullopt;
+  }
 }
 
 std::optional<double> Executive::obstacleTopAhead() const {

@@ -4,6 +4,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "stack/run_report.hpp"
+
 namespace morphnav::stack {
 
 nlohmann::json summaryJson(const RunResult& r) {
@@ -92,6 +94,7 @@ nlohmann::json summaryJson(const RunResult& r) {
   }
   doc["replans"] = replans;
   doc["map_changes_notified"] = r.map_changes;
+  if (!r.log.is_null()) doc["log"] = r.log;
   const auto& st = r.stages;
   const double frames = std::max(1, st.camera_frames);
   const double total =
@@ -114,10 +117,22 @@ nlohmann::json summaryJson(const RunResult& r) {
   return doc;
 }
 
-void writeRunDirectory(const RunResult& r, const std::filesystem::path& dir) {
+void prepareRunDirectory(const std::filesystem::path& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create " + dir.string() + ": " + ec.message());
+  if (!std::filesystem::is_directory(dir, ec))
+    throw std::runtime_error(dir.string() + " exists and is not a directory");
+  const auto probe = dir / ".morphnav-write-test";
+  {
+    std::ofstream f(probe);
+    if (!f) throw std::runtime_error("cannot write into " + dir.string());
+  }
+  std::filesystem::remove(probe, ec);
+}
+
+void writeRunDirectory(const RunResult& r, const std::filesystem::path& dir) {
+  prepareRunDirectory(dir);
   std::ofstream s(dir / "summary.json");
   s << summaryJson(r).dump(2) << "\n";
   std::ofstream t(dir / "trajectory.csv");
@@ -128,6 +143,7 @@ void writeRunDirectory(const RunResult& r, const std::filesystem::path& dir) {
     if (!c) throw std::runtime_error("cannot write slam.csv into " + dir.string());
   }
   if (!s || !t) throw std::runtime_error("cannot write into " + dir.string());
+  writeReport(dir / "report.html", "morphnav " + r.scenario + " - " + r.policy, {&r});
 }
 
 }  // namespace morphnav::stack

@@ -12,8 +12,11 @@
 namespace morphnav::stack {
 
 nlohmann::json summaryJson(const RunResult& r);
-/// Writes summary.json, trajectory.csv and (SLAM runs) slam.csv into `dir` (created). Throws
-/// std::runtime_error.
+/// Creates `dir` and checks that it can be written, before a run (its log.mcap is written while
+/// the run goes). Throws std::runtime_error naming the problem.
+void prepareRunDirectory(const std::filesystem::path& dir);
+/// Writes summary.json, trajectory.csv, (SLAM runs) slam.csv and report.html (when this build
+/// has the page) into `dir` (created). Throws std::runtime_error.
 void writeRunDirectory(const RunResult& r, const std::filesystem::path& dir);
 
 }  // namespace morphnav::stack

@@ -15,6 +15,7 @@
 #include "sim/fc/vehicle_airframe.hpp"
 #include "sim/mcu/simulated_mcu.hpp"
 #include "sim/mcu/vehicle_base_hardware.hpp"
+#include "stack/run_recorder.hpp"
 #include "stack/slam_camera.hpp"
 
 namespace morphnav::stack {
@@ -179,6 +180,10 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
   const planning::MultiModalPlanner* mm = nullptr;
   if (opt.policy == Policy::kEnergyOptimal) mm = online ? live_mm.get() : &mw.multimodal();
   Executive exec({&clock, &fc, &base, &loc, &sc.robot, &maps, mm}, opt.policy, opt.executive);
+  RunRecorder recorder(sc, opt.log_path);
+  recorder.world(0.0, sim.world());
+  if (mm) recorder.roadmap(0.0, *mm);
+  bool map_changed_for_log = true;
   int rebuilds = 0;
   bool roadmap_stale = false;
   // After a loop closure: the live map re-assembled from the keyframes at their corrected poses.
@@ -258,6 +263,37 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
     }
   };
 
+  // One sample for the log and the report: truth, the pose the executive is given, the mode.
+  const auto record = [&](double t) {
+    const auto& v = sim.vehicle();
+    RecorderSample smp;
+    smp.t = t;
+    smp.truth = v.pose();
+    if (const auto e = loc.latest()) smp.estimate = e->pose;
+    const auto m = v.morphState();
+    smp.mode = !v.airState().landed ? "air" : !m.configuration ? "transition" : "ground";
+    smp.energy_j = v.battery().energyDrawnJ();
+    smp.power_w = v.powerW();
+    smp.soc = v.battery().stateOfCharge();
+    smp.voltage = v.battery().voltage();
+    recorder.step(smp, exec);
+    if (!recorder.linksDue(t)) return;
+    const auto& ls = fc.linkStats();
+    const auto& ps = fc.parserStats();
+    const auto& ms = base.stats();
+    recorder.links(t, {{{"frames_sent", ls.frames_sent},
+                        {"frames_write_failed", ls.frames_write_failed},
+                        {"vision_frames_sent", ls.vision_frames_sent},
+                        {"frames_received", ps.frames_v2 + ps.frames_v1},
+                        {"bad_crc", ps.bad_crc},
+                        {"bytes_discarded", ps.bytes_discarded}},
+                       {{"bytes_rx", ms.bytes_rx},
+                        {"bytes_tx", ms.bytes_tx},
+                        {"frames_tx", ms.frames_tx},
+                        {"frames_lost", ms.frames_lost},
+                        {"link_losses", ms.link_losses},
+                        {"status_rx", ms.status_rx}}});
+  };
   out.policy = std::string(policyName(opt.policy));
   out.scenario = sc.name;
   std::optional<double> takeoff_s;
@@ -281,6 +317,7 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
       if (!placed[i] && zero && t >= *zero + c.at_s) {
         sim.addSolid(c.solid);
         placed[i] = true;
+        recorder.world(t, sim.world());
       }
     }
     const auto& f = opt.faults;
@@ -297,11 +334,13 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
       next_tick = clock.nowNs() + tick_ns;
       if (reanchored) {
         reanchored = false;
+        map_changed_for_log = true;
         roadmap_stale = live_mm != nullptr;
         ++out.map_changes;
         exec.notifyMapChanged("live map re-anchored after a loop closure");
       }
       if (online_map && online_map->flushIfDue(t)) {
+        map_changed_for_log = true;
         roadmap_stale = live_mm != nullptr;
         ++out.map_changes;
         exec.notifyMapChanged("live map updated");
@@ -313,6 +352,7 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
         const double t0 = core::threadCpuMs();
         live_mm->build();
         out.stages.roadmap_ms += core::threadCpuMs() - t0;
+        recorder.roadmap(t, *live_mm);
         ++rebuilds;
         roadmap_stale = false;
       }
@@ -328,6 +368,9 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
         out.goals.push_back({exec.goals()[reached - 1], e - energy_mark});
         energy_mark = e;
       }
+      record(t);
+      recorder.maps(t, maps, map_changed_for_log);
+      map_changed_for_log = false;
     }
   }
   // Let the last commands settle (wheels stop on the watchdog) before reading the battery.
@@ -384,6 +427,10 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
   out.final_landed = air.landed;
   out.final_armed = air.armed;
   out.final_configuration = sim.vehicle().morphState().configuration;
+  record(sim.time());
+  recorder.maps(sim.time(), maps, true, /*force=*/true);
+  out.report = recorder.finish(sim.time(), exec);
+  out.log = recorder.logCounts();
   return out;
 }
 

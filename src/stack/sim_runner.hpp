@@ -5,10 +5,13 @@
 // stepped on the simulation's SimClock in one thread: far faster than real time, deterministic
 // for a seed.
 
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "mapping/scenario_maps.hpp"
 #include "mission/executive.hpp"
@@ -120,6 +123,11 @@ struct RunResult {
   bool final_landed = true;
   bool final_armed = false;
   std::optional<robot::LocomotionMode> final_configuration;
+  /// What report.html shows of this run beyond the fields above (RunRecorder::finish: world,
+  /// trajectory at 10 Hz with the reference, estimate, plans, roadmap, occupancy).
+  nlohmann::json report;
+  /// What log.mcap holds (RunRecorder::logCounts), null without one.
+  nlohmann::json log;
   double measuredTotal() const {
     return measured_ground_j + measured_air_j + measured_transition_j;
   }
@@ -154,6 +162,8 @@ struct RunOptions {
   ExecutiveParams executive;
   double localization_sigma_m = 0.0;
   double time_limit_s = 1800.0;  ///< simulated; a mission still running then has failed
+  /// The MCAP log written while the run goes (run directory's log.mcap); empty: none.
+  std::filesystem::path log_path;
 };
 
 RunResult runSimMission(MissionWorld& world, const RunOptions& options);

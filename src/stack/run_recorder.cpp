@@ -1,0 +1,365 @@
+#include "stack/run_recorder.hpp"
+
+#include <octomap/OcTree.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "bridge/foxglove.hpp"
+
+namespace morphnav::stack {
+
+using nlohmann::json;
+namespace fg = bridge::foxglove;
+
+namespace {
+
+constexpr const char* kMapFrame = "map";
+// The report's colour contract (web/report/DATA_FORMAT.md), also used in the log.
+const fg::Rgba kGround = fg::Rgba::hex("#1f77b4"), kAir = fg::Rgba::hex("#d62728"),
+               kTransition = fg::Rgba::hex("#2ca02c"), kWall = fg::Rgba::hex("#9e9e9e", 0.6),
+               kGoal = fg::Rgba::hex("#ff7f0e");
+
+double r3(double v) { return std::round(v * 1000.0) / 1000.0; }
+json xyz(const core::Vec3& p) { return json::array({r3(p.x()), r3(p.y()), r3(p.z())}); }
+const fg::Rgba& modeColour(const std::string& mode) {
+  return mode == "air" ? kAir : mode == "transition" ? kTransition : kGround;
+}
+
+/// Schemas of our own topics (JSON Schema; Foxglove plots their fields by path).
+json ownSchema(const std::string& name) {
+  const json num = {{"type", "number"}}, str = {{"type", "string"}}, obj = {{"type", "object"}};
+  if (name == "morphnav.ExecutiveState")
+    return {{"title", name},
+            {"type", "object"},
+            {"properties",
+             {{"t", num}, {"state", str}, {"mode", str}, {"goal", num}, {"leg", num},
+              {"reference", {{"type", {"array", "null"}}}}}}};
+  if (name == "morphnav.Battery")
+    return {{"title", name},
+            {"type", "object"},
+            {"properties", {{"t", num}, {"energy_j", num}, {"power_w", num}, {"soc", num}, {"voltage", num}}}};
+  return {{"title", name}, {"type", "object"}, {"properties", {{"t", num}, {"mavlink", obj}, {"mcu", obj}}}};
+}
+
+json columns(std::initializer_list<const char*> names) {
+  json o = json::object();
+  for (const char* n : names)
+    o[n] = json::array();
+  return o;
+}
+
+/// The legs as segments coloured by mode (the active drive leg along its A* path).
+json planSegments(const mission::Executive& exec, const core::Vec3& here) {
+  json segs = json::array();
+  core::Vec3 prev = here;
+  const auto& legs = exec.legs();
+  for (std::size_t i = exec.legIndex(); i < legs.size(); ++i) {
+    const mission::Leg& l = legs[i];
+    json pts = json::array();
+    std::string mode = "ground";
+    switch (l.kind) {
+      case mission::Leg::Kind::kDrive:
+        pts.push_back(xyz(prev));
+        if (i == exec.legIndex() && !exec.drivePath().empty()) {
+          for (const auto& p : exec.drivePath())
+            pts.push_back(xyz({p.x(), p.y(), l.target.z()}));
+        }
+        pts.push_back(xyz(l.target));
+        break;
+      case mission::Leg::Kind::kMorph:
+        mode = "transition";
+        pts.push_back(xyz(l.target));
+        break;
+      case mission::Leg::Kind::kFly:
+        mode = "air";
+        pts.push_back(xyz(prev));
+        pts.push_back(xyz(prev + core::Vec3(0, 0, l.takeoff_altitude)));
+        for (const auto& p : l.route)
+          pts.push_back(xyz(p));
+        pts.push_back(xyz(l.target));
+        break;
+    }
+    segs.push_back({{"mode", mode}, {"points", std::move(pts)}});
+    prev = l.target;
+  }
+  return segs;
+}
+
+std::vector<core::Vec3> points(const json& pts) {
+  std::vector<core::Vec3> v;
+  for (const auto& p : pts)
+    v.emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+  return v;
+}
+
+}  // namespace
+
+RunRecorder::RunRecorder(const world::Scenario& scenario, const std::filesystem::path& mcap_path,
+                         RecorderParams params)
+    : scenario_(scenario), params_(params) {
+  traj_ = columns({"t", "x", "y", "z", "yaw", "mode", "state", "ref_x", "ref_y", "ref_z",
+                   "energy_j", "power_w"});
+  est_ = columns({"t", "x", "y", "z", "yaw"});
+  if (!mcap_path.empty()) mcap_ = std::make_unique<bridge::McapWriter>(mcap_path);
+}
+
+RunRecorder::~RunRecorder() = default;
+
+std::uint64_t RunRecorder::messagesLogged() const { return mcap_ ? mcap_->messageCount() : 0; }
+
+json RunRecorder::logCounts() const {
+  if (!mcap_) return nullptr;
+  json topics = json::object();
+  for (const auto& [topic, id] : channels_)
+    topics[topic] = mcap_->messageCount(id);
+  return {{"file", "log.mcap"},
+          {"messages", mcap_->messageCount()},
+          {"schemas", mcap_->schemaCount()},
+          {"channels", channels_.size()},
+          {"chunks", mcap_->chunkCount()},
+          {"topics", topics}};
+}
+
+std::uint16_t RunRecorder::channel(const std::string& topic, const std::string& schema_name) {
+  const auto c = channels_.find(topic);
+  if (c != channels_.end()) return c->second;
+  auto s = schemas_.find(schema_name);
+  if (s == schemas_.end()) {
+    const bool ours = schema_name.rfind("morphnav.", 0) == 0;
+    const std::string text = ours ? ownSchema(schema_name).dump() : fg::schema(schema_name);
+    s = schemas_.emplace(schema_name, mcap_->addSchema(schema_name, "jsonschema", text)).first;
+  }
+  return channels_[topic] = mcap_->addChannel(topic, s->second, "json");
+}
+
+void RunRecorder::logJson(std::uint16_t ch, double t, const json& msg) {
+  mcap_->write(ch, static_cast<std::uint64_t>(std::llround(std::max(0.0, t) * 1e9)), msg.dump());
+}
+
+void RunRecorder::world(double t, const world::World& w) {
+  json solids = json::array();
+  std::vector<json> entities;
+  json walls = fg::entity(t, kMapFrame, "world");
+  for (const auto& s : w.solids()) {
+    const core::Vec3 size = 2.0 * s.half_extents;
+    const bool cylinder = s.kind == world::ShapeKind::kCylinder;
+    solids.push_back({{"name", s.name},
+                      {"kind", cylinder ? "cylinder" : "box"},
+                      {"center", xyz(s.center)},
+                      {"size", xyz(size)},
+                      {"yaw", r3(s.yaw)}});
+    if (cylinder) {
+      walls["cylinders"].push_back(fg::cylinder(s.center, size, kWall));
+    } else {
+      walls["cubes"].push_back(fg::cube(s.center, size, s.yaw, kWall));
+    }
+  }
+  entities.push_back(std::move(walls));
+  json goals = fg::entity(t, kMapFrame, "goals");
+  for (const auto& g : scenario_.goals) {
+    goals["spheres"].push_back(fg::sphere(g.position, 0.2, kGoal));
+    goals["texts"].push_back(fg::text(g.position + core::Vec3(0, 0, 0.3), g.name, kGoal, 14));
+  }
+  entities.push_back(std::move(goals));
+  const core::Aabb& b = w.bounds();
+  world_ = {{"bounds", {{"min", xyz(b.min)}, {"max", xyz(b.max)}}}, {"solids", std::move(solids)}};
+  if (mcap_) logJson(channel("/world", "foxglove.SceneUpdate"), t, fg::sceneUpdate(t, entities, true));
+}
+
+void RunRecorder::step(const RecorderSample& s, const mission::Executive& exec) {
+  // Transitions as they happen (foxglove.Log: the Log panel lists the mission's story).
+  const auto& log = exec.transitions();
+  for (; transitions_logged_ < log.size(); ++transitions_logged_) {
+    const auto& tr = log[transitions_logged_];
+    if (!mcap_) continue;
+    const int level = tr.to == mission::State::kAborted ? 4 : 2;
+    logJson(channel("/executive/transitions", "foxglove.Log"), tr.time_s,
+            fg::log(tr.time_s, level, "executive",
+                    std::string(mission::stateName(tr.from)) + " -> " +
+                        std::string(mission::stateName(tr.to)) + ": " + tr.reason));
+  }
+  plan(s.t, exec);
+  if (mcap_ && s.t >= next_flush_t_) {
+    // A killed run loses at most this much of its log.
+    mcap_->flush();
+    next_flush_t_ = s.t + params_.flush_period_s;
+  }
+  if (s.t + 1e-9 < next_pose_t_) return;
+  next_pose_t_ = s.t + 1.0 / params_.pose_rate_hz;
+  const auto ref = exec.reference();
+  const std::string state(mission::stateName(exec.state()));
+  traj_["t"].push_back(r3(s.t));
+  traj_["x"].push_back(r3(s.truth.position.x()));
+  traj_["y"].push_back(r3(s.truth.position.y()));
+  traj_["z"].push_back(r3(s.truth.position.z()));
+  traj_["yaw"].push_back(r3(s.truth.yaw()));
+  traj_["mode"].push_back(s.mode);
+  traj_["state"].push_back(state);
+  traj_["ref_x"].push_back(ref ? json(r3(ref->x())) : json(nullptr));
+  traj_["ref_y"].push_back(ref ? json(r3(ref->y())) : json(nullptr));
+  traj_["ref_z"].push_back(ref ? json(r3(ref->z())) : json(nullptr));
+  traj_["energy_j"].push_back(r3(s.energy_j));
+  traj_["power_w"].push_back(r3(s.power_w));
+  if (s.estimate) {
+    est_["t"].push_back(r3(s.t));
+    est_["x"].push_back(r3(s.estimate->position.x()));
+    est_["y"].push_back(r3(s.estimate->position.y()));
+    est_["z"].push_back(r3(s.estimate->position.z()));
+    est_["yaw"].push_back(r3(s.estimate->yaw()));
+  }
+  if (!mcap_) return;
+  logJson(channel("/pose/truth", "foxglove.PoseInFrame"), s.t, fg::poseInFrame(s.t, kMapFrame, s.truth));
+  const core::Pose3 believed = s.estimate ? *s.estimate : s.truth;
+  if (s.estimate)
+    logJson(channel("/pose/estimate", "foxglove.PoseInFrame"), s.t,
+            fg::poseInFrame(s.t, kMapFrame, *s.estimate));
+  // TF: map -> base_link where the robot believes it is (what its planners act on).
+  logJson(channel("/tf", "foxglove.FrameTransform"), s.t,
+          fg::frameTransform(s.t, kMapFrame, "base_link", believed));
+  logJson(channel("/executive/state", "morphnav.ExecutiveState"), s.t,
+          {{"t", s.t},
+           {"state", state},
+           {"mode", s.mode},
+           {"goal", exec.goals().size()},
+           {"leg", exec.legIndex()},
+           {"reference", ref ? xyz(*ref) : json(nullptr)}});
+  logJson(channel("/battery", "morphnav.Battery"), s.t,
+          {{"t", s.t}, {"energy_j", s.energy_j}, {"power_w", s.power_w}, {"soc", s.soc},
+           {"voltage", s.voltage}});
+}
+
+void RunRecorder::plan(double t, const mission::Executive& exec) {
+  if (exec.legs().empty() || exec.legIndex() >= exec.legs().size()) return;
+  // A plan is new when its legs (from the current one on) or the drive path changed.
+  std::ostringstream key;
+  key << exec.legs().size() << ':' << exec.legIndex() << ':' << exec.drivePath().size();
+  for (std::size_t i = exec.legIndex(); i < exec.legs().size(); ++i) {
+    const auto& l = exec.legs()[i];
+    key << '|' << static_cast<int>(l.kind) << ',' << r3(l.target.x()) << ',' << r3(l.target.y())
+        << ',' << l.route.size();
+  }
+  if (!exec.drivePath().empty())
+    key << '#' << r3(exec.drivePath().back().x()) << ',' << r3(exec.drivePath().back().y());
+  if (key.str() == plan_key_) return;
+  // The drive path appears a tick after its leg starts: a plan whose drive leg has no path yet
+  // is recorded once it has one.
+  const auto& cur = exec.legs()[exec.legIndex()];
+  if (cur.kind == mission::Leg::Kind::kDrive && exec.drivePath().empty() &&
+      exec.state() == mission::State::kDriving)
+    return;
+  plan_key_ = key.str();
+  const core::Vec3 here = traj_["t"].empty()
+                              ? scenario_.start.position
+                              : core::Vec3(traj_["x"].back().get<double>(),
+                                           traj_["y"].back().get<double>(),
+                                           traj_["z"].back().get<double>());
+  json segs = planSegments(exec, here);
+  const auto& log = exec.transitions();
+  const std::string reason = log.empty() ? "" : log.back().reason;
+  if (mcap_) {
+    json e = fg::entity(t, kMapFrame, "plan");
+    for (const auto& s : segs) {
+      const auto pts = points(s["points"]);
+      const std::string mode = s["mode"];
+      if (pts.size() == 1) {
+        e["spheres"].push_back(fg::sphere(pts.front(), 0.25, modeColour(mode)));
+      } else {
+        e["lines"].push_back(fg::line(pts, modeColour(mode), 0.05));
+      }
+    }
+    logJson(channel("/plan", "foxglove.SceneUpdate"), t, fg::sceneUpdate(t, {std::move(e)}, true));
+  }
+  plans_.push_back({{"t", r3(t)}, {"reason", reason}, {"segments", std::move(segs)}});
+}
+
+void RunRecorder::maps(double t, const mapping::ScenarioMaps& maps, bool changed, bool force) {
+  map_pending_ = map_pending_ || changed;
+  if (!force && (!map_pending_ || t + 1e-9 < next_map_t_)) return;
+  map_pending_ = false;
+  next_map_t_ = t + params_.map_period_s;
+  std::vector<Eigen::Vector3f> cloud;
+  const auto& tree = maps.occupancy.tree();
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it)
+    if (tree.isNodeOccupied(*it))
+      cloud.emplace_back(static_cast<float>(it.getX()), static_cast<float>(it.getY()),
+                         static_cast<float>(it.getZ()));
+  if (cloud.size() > params_.max_cloud_points) {
+    const std::size_t stride = (cloud.size() + params_.max_cloud_points - 1) / params_.max_cloud_points;
+    std::vector<Eigen::Vector3f> sub;
+    for (std::size_t i = 0; i < cloud.size(); i += stride)
+      sub.push_back(cloud[i]);
+    cloud.swap(sub);
+  }
+  json pts = json::array();
+  for (const auto& p : cloud)
+    pts.push_back(xyz(p.cast<double>()));
+  occupancy_ = {{"resolution", maps.occupancy.resolution()}, {"points", std::move(pts)}};
+  if (!mcap_) return;
+  logJson(channel("/map/occupancy", "foxglove.PointCloud"), t, fg::pointCloud(t, kMapFrame, cloud));
+  const auto& cm = maps.costmap.costmap();
+  const std::vector<std::uint8_t> cells(cm.data(), cm.data() + cm.cellCount());
+  logJson(channel("/map/costmap", "foxglove.Grid"), t,
+          fg::grid(t, kMapFrame, {cm.origin().x(), cm.origin().y(), maps.costmap.groundHeight()},
+                   cm.resolution(), static_cast<std::uint32_t>(cm.sizeX()), cells, "cost"));
+}
+
+void RunRecorder::roadmap(double t, const planning::MultiModalPlanner& mm) {
+  const auto& rm = mm.roadmap();
+  json nodes = json::array();
+  for (const auto& n : rm.nodes) {
+    json v = xyz(n.position);
+    v.push_back(n.kind == planning::NodeKind::kAir ? 1 : 0);
+    nodes.push_back(std::move(v));
+  }
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges[2];
+  for (int air = 0; air < 2; ++air) {
+    const auto& adj = rm.adjacency(air == 1);
+    for (std::size_t i = 0; i + 1 < adj.offsets.size(); ++i)
+      for (const auto* e = adj.begin(i); e != adj.end(i); ++e)
+        if (e->to > i) edges[air].emplace_back(static_cast<std::uint32_t>(i), e->to);
+  }
+  const std::size_t total = edges[0].size() + edges[1].size();
+  const std::size_t stride = std::max<std::size_t>(1, (total + params_.max_roadmap_edges - 1) /
+                                                          std::max<std::size_t>(1, params_.max_roadmap_edges));
+  json list = json::array();
+  json e = fg::entity(t, kMapFrame, "roadmap");
+  for (int air = 0; air < 2; ++air) {
+    std::vector<core::Vec3> seg;
+    for (std::size_t k = 0; k < edges[air].size(); k += stride) {
+      const auto [a, b] = edges[air][k];
+      list.push_back({a, b});
+      seg.push_back(rm.nodes[a].position);
+      seg.push_back(rm.nodes[b].position);
+    }
+    if (!seg.empty())
+      e["lines"].push_back(fg::line(seg, air ? fg::Rgba{kAir.r, kAir.g, kAir.b, 0.25}
+                                             : fg::Rgba{kGround.r, kGround.g, kGround.b, 0.25},
+                                    0.01, 2));
+  }
+  roadmap_ = {{"nodes", std::move(nodes)}, {"edges", std::move(list)}};
+  if (mcap_) logJson(channel("/roadmap", "foxglove.SceneUpdate"), t, fg::sceneUpdate(t, {std::move(e)}, true));
+}
+
+void RunRecorder::links(double t, const RecorderLinks& l) {
+  if (!linksDue(t)) return;
+  next_link_t_ = t + params_.link_period_s;
+  logJson(channel("/links", "morphnav.LinkStats"), t, {{"t", t}, {"mavlink", l.mavlink}, {"mcu", l.mcu}});
+}
+
+json RunRecorder::finish(double t, const mission::Executive& exec) {
+  plan(t, exec);
+  const auto& p = exec.params();
+  if (mcap_) {
+    mcap_->close();
+  }
+  return {{"world", world_},
+          {"tolerance", {{"xy", p.arrival_xy_m}, {"z", p.arrival_z_m}}},
+          {"trajectory", traj_},
+          {"estimate", est_["t"].empty() ? json(nullptr) : est_},
+          {"plans", plans_},
+          {"roadmap", roadmap_},
+          {"occupancy", occupancy_}};
+}
+
+}  // namespace morphnav::stack
