@@ -16,5 +16,7 @@ void registerSlamCommand(CLI::App& app, int& exit_code);
 void registerDemoCommand(CLI::App& app, int& exit_code);
 void registerSlamExportCommand(CLI::App& app, int& exit_code);
 void registerSlamEvalCommand(CLI::App& app, int& exit_code);
+void registerViewCommand(CLI::App& app, int& exit_code);
+void registerLogInfoCommand(CLI::App& app, int& exit_code);
 
 }  // namespace morphnav::cli

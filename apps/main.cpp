@@ -29,6 +29,8 @@ int runMain(int argc, char** argv) {
   cli::registerDemoCommand(app, exit_code);
   cli::registerSlamExportCommand(app, exit_code);
   cli::registerSlamEvalCommand(app, exit_code);
+  cli::registerViewCommand(app, exit_code);
+  cli::registerLogInfoCommand(app, exit_code);
 
   app.parse_complete_callback([&] {
     if (!core::setLogLevel(log_level)) {

@@ -6,7 +6,7 @@ pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 find_package(ZLIB REQUIRED)
 
 morphnav_add_library(bridge
-  SOURCES mcap_writer.cpp mcap_reader.cpp foxglove.cpp html_report.cpp report_assets.cpp
+  SOURCES mcap_writer.cpp mcap_reader.cpp foxglove.cpp html_report.cpp report_assets.cpp http_file_server.cpp
   DEPS morphnav::core nlohmann_json::nlohmann_json
   PRIVATE_DEPS PkgConfig::ZSTD PkgConfig::LZ4 ZLIB::ZLIB)
 

@@ -11,11 +11,21 @@ using nlohmann::json;
 namespace {
 
 // --- JSON Schema building blocks (the subset of the official schemas we write) ---
-json number() { return {{"type", "number"}}; }
-json integer() { return {{"type", "integer"}}; }
-json string() { return {{"type", "string"}}; }
-json boolean() { return {{"type", "boolean"}}; }
-json arrayOf(json items) { return {{"type", "array"}, {"items", std::move(items)}}; }
+json number() {
+  return {{"type", "number"}};
+}
+json integer() {
+  return {{"type", "integer"}};
+}
+json string() {
+  return {{"type", "string"}};
+}
+json boolean() {
+  return {{"type", "boolean"}};
+}
+json arrayOf(json items) {
+  return {{"type", "array"}, {"items", std::move(items)}};
+}
 json object(const char* title, json properties) {
   json req = json::array();
   for (const auto& [k, v] : properties.items())
@@ -28,7 +38,9 @@ json timeSchema() {
   return object("time", {{"sec", {{"type", "integer"}, {"minimum", 0}}},
                          {"nsec", {{"type", "integer"}, {"minimum", 0}, {"maximum", 999999999}}}});
 }
-json vec3Schema() { return object("foxglove.Vector3", {{"x", number()}, {"y", number()}, {"z", number()}}); }
+json vec3Schema() {
+  return object("foxglove.Vector3", {{"x", number()}, {"y", number()}, {"z", number()}});
+}
 json quatSchema() {
   return object("foxglove.Quaternion",
                 {{"x", number()}, {"y", number()}, {"z", number()}, {"w", number()}});
@@ -37,14 +49,19 @@ json poseSchema() {
   return object("foxglove.Pose", {{"position", vec3Schema()}, {"orientation", quatSchema()}});
 }
 json colorSchema() {
-  return object("foxglove.Color", {{"r", number()}, {"g", number()}, {"b", number()}, {"a", number()}});
+  return object("foxglove.Color",
+                {{"r", number()}, {"g", number()}, {"b", number()}, {"a", number()}});
 }
 json fieldsSchema() {
   return arrayOf(object("foxglove.PackedElementField",
                         {{"name", string()}, {"offset", integer()}, {"type", integer()}}));
 }
-json bytesSchema() { return {{"type", "string"}, {"contentEncoding", "base64"}}; }
-json anyObjects() { return arrayOf({{"type", "object"}}); }
+json bytesSchema() {
+  return {{"type", "string"}, {"contentEncoding", "base64"}};
+}
+json anyObjects() {
+  return arrayOf({{"type", "object"}});
+}
 
 json sceneEntitySchema() {
   return object(
@@ -54,33 +71,39 @@ json sceneEntitySchema() {
        {"id", string()},
        {"lifetime", object("duration", {{"sec", integer()}, {"nsec", integer()}})},
        {"frame_locked", boolean()},
-       {"metadata", arrayOf(object("foxglove.KeyValuePair", {{"key", string()}, {"value", string()}}))},
+       {"metadata",
+        arrayOf(object("foxglove.KeyValuePair", {{"key", string()}, {"value", string()}}))},
        {"arrows", anyObjects()},
-       {"cubes", arrayOf(object("foxglove.CubePrimitive",
-                                {{"pose", poseSchema()}, {"size", vec3Schema()}, {"color", colorSchema()}}))},
-       {"spheres", arrayOf(object("foxglove.SpherePrimitive",
-                                  {{"pose", poseSchema()}, {"size", vec3Schema()}, {"color", colorSchema()}}))},
-       {"cylinders", arrayOf(object("foxglove.CylinderPrimitive",
-                                    {{"pose", poseSchema()}, {"size", vec3Schema()},
-                                     {"bottom_scale", number()}, {"top_scale", number()},
-                                     {"color", colorSchema()}}))},
-       {"lines", arrayOf(object("foxglove.LinePrimitive",
-                                {{"type", integer()},
-                                 {"pose", poseSchema()},
-                                 {"thickness", number()},
-                                 {"scale_invariant", boolean()},
-                                 {"points", arrayOf(object("foxglove.Point3", {{"x", number()}, {"y", number()}, {"z", number()}}))},
-                                 {"color", colorSchema()},
-                                 {"colors", arrayOf(colorSchema())},
-                                 {"indices", arrayOf(integer())}}))},
+       {"cubes", arrayOf(object(
+                     "foxglove.CubePrimitive",
+                     {{"pose", poseSchema()}, {"size", vec3Schema()}, {"color", colorSchema()}}))},
+       {"spheres", arrayOf(object("foxglove.SpherePrimitive", {{"pose", poseSchema()},
+                                                               {"size", vec3Schema()},
+                                                               {"color", colorSchema()}}))},
+       {"cylinders", arrayOf(object("foxglove.CylinderPrimitive", {{"pose", poseSchema()},
+                                                                   {"size", vec3Schema()},
+                                                                   {"bottom_scale", number()},
+                                                                   {"top_scale", number()},
+                                                                   {"color", colorSchema()}}))},
+       {"lines",
+        arrayOf(object(
+            "foxglove.LinePrimitive",
+            {{"type", integer()},
+             {"pose", poseSchema()},
+             {"thickness", number()},
+             {"scale_invariant", boolean()},
+             {"points", arrayOf(object("foxglove.Point3",
+                                       {{"x", number()}, {"y", number()}, {"z", number()}}))},
+             {"color", colorSchema()},
+             {"colors", arrayOf(colorSchema())},
+             {"indices", arrayOf(integer())}}))},
        {"triangles", anyObjects()},
-       {"texts", arrayOf(object("foxglove.TextPrimitive",
-                                {{"pose", poseSchema()},
-                                 {"billboard", boolean()},
-                                 {"font_size", number()},
-                                 {"scale_invariant", boolean()},
-                                 {"color", colorSchema()},
-                                 {"text", string()}}))},
+       {"texts", arrayOf(object("foxglove.TextPrimitive", {{"pose", poseSchema()},
+                                                           {"billboard", boolean()},
+                                                           {"font_size", number()},
+                                                           {"scale_invariant", boolean()},
+                                                           {"color", colorSchema()},
+                                                           {"text", string()}}))},
        {"models", anyObjects()}});
 }
 
@@ -95,9 +118,9 @@ json schemaJson(std::string_view name) {
     return object("foxglove.PoseInFrame",
                   {{"timestamp", timeSchema()}, {"frame_id", string()}, {"pose", poseSchema()}});
   if (name == "foxglove.PosesInFrame")
-    return object("foxglove.PosesInFrame", {{"timestamp", timeSchema()},
-                                            {"frame_id", string()},
-                                            {"poses", arrayOf(poseSchema())}});
+    return object(
+        "foxglove.PosesInFrame",
+        {{"timestamp", timeSchema()}, {"frame_id", string()}, {"poses", arrayOf(poseSchema())}});
   if (name == "foxglove.Log")
     return object("foxglove.Log", {{"timestamp", timeSchema()},
                                    {"level", integer()},
@@ -106,12 +129,12 @@ json schemaJson(std::string_view name) {
                                    {"file", string()},
                                    {"line", integer()}});
   if (name == "foxglove.SceneUpdate")
-    return object("foxglove.SceneUpdate",
-                  {{"deletions", arrayOf(object("foxglove.SceneEntityDeletion",
-                                                {{"timestamp", timeSchema()},
-                                                 {"type", integer()},
-                                                 {"id", string()}}))},
-                   {"entities", arrayOf(sceneEntitySchema())}});
+    return object(
+        "foxglove.SceneUpdate",
+        {{"deletions",
+          arrayOf(object("foxglove.SceneEntityDeletion",
+                         {{"timestamp", timeSchema()}, {"type", integer()}, {"id", string()}}))},
+         {"entities", arrayOf(sceneEntitySchema())}});
   if (name == "foxglove.PointCloud")
     return object("foxglove.PointCloud", {{"timestamp", timeSchema()},
                                           {"frame_id", string()},
@@ -120,29 +143,36 @@ json schemaJson(std::string_view name) {
                                           {"fields", fieldsSchema()},
                                           {"data", bytesSchema()}});
   if (name == "foxglove.Grid")
-    return object("foxglove.Grid", {{"timestamp", timeSchema()},
-                                    {"frame_id", string()},
-                                    {"pose", poseSchema()},
-                                    {"column_count", integer()},
-                                    {"cell_size", object("foxglove.Vector2", {{"x", number()}, {"y", number()}})},
-                                    {"row_stride", integer()},
-                                    {"cell_stride", integer()},
-                                    {"fields", fieldsSchema()},
-                                    {"data", bytesSchema()}});
+    return object("foxglove.Grid",
+                  {{"timestamp", timeSchema()},
+                   {"frame_id", string()},
+                   {"pose", poseSchema()},
+                   {"column_count", integer()},
+                   {"cell_size", object("foxglove.Vector2", {{"x", number()}, {"y", number()}})},
+                   {"row_stride", integer()},
+                   {"cell_stride", integer()},
+                   {"fields", fieldsSchema()},
+                   {"data", bytesSchema()}});
   throw std::invalid_argument("no Foxglove schema for '" + std::string(name) + "'");
 }
 
-json xyz(const core::Vec3& v) { return {{"x", v.x()}, {"y", v.y()}, {"z", v.z()}}; }
-json rgba(const Rgba& c) { return {{"r", c.r}, {"g", c.g}, {"b", c.b}, {"a", c.a}}; }
+json xyz(const core::Vec3& v) {
+  return {{"x", v.x()}, {"y", v.y()}, {"z", v.z()}};
+}
+json rgba(const Rgba& c) {
+  return {{"r", c.r}, {"g", c.g}, {"b", c.b}, {"a", c.a}};
+}
 
 }  // namespace
 
-std::string schema(std::string_view name) { return schemaJson(name).dump(); }
+std::string schema(std::string_view name) {
+  return schemaJson(name).dump();
+}
 
 std::vector<std::string> schemaNames() {
-  return {"foxglove.FrameTransform", "foxglove.PoseInFrame", "foxglove.PosesInFrame",
-          "foxglove.Log",            "foxglove.SceneUpdate", "foxglove.PointCloud",
-          "foxglove.Grid"};
+  return {
+      "foxglove.FrameTransform", "foxglove.PoseInFrame", "foxglove.PosesInFrame", "foxglove.Log",
+      "foxglove.SceneUpdate",    "foxglove.PointCloud",  "foxglove.Grid"};
 }
 
 Rgba Rgba::hex(std::string_view rgb, double alpha) {
@@ -194,7 +224,8 @@ json log(double t_s, int level, const std::string& name, const std::string& mess
 }
 
 json cube(const core::Vec3& center, const core::Vec3& size, double yaw, const Rgba& c) {
-  return {{"pose", pose({center, core::quatFromYaw(yaw)})}, {"size", xyz(size)}, {"color", rgba(c)}};
+  return {
+      {"pose", pose({center, core::quatFromYaw(yaw)})}, {"size", xyz(size)}, {"color", rgba(c)}};
 }
 
 json cylinder(const core::Vec3& center, const core::Vec3& size, const Rgba& c) {

@@ -10,7 +10,9 @@ namespace morphnav::bridge {
 std::string_view reportScript();
 std::string_view reportStyle();
 
-bool htmlReportAvailable() { return !reportScript().empty(); }
+bool htmlReportAvailable() {
+  return !reportScript().empty();
+}
 
 std::string htmlReportUnavailableReason() {
   return "this morphnav was built without the report page (Node.js and web/report/node_modules "
@@ -22,10 +24,17 @@ std::string escapeHtml(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '&': o += "&amp;"; break;
-      default: o += c;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '&':
+        o += "&amp;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;

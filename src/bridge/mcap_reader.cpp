@@ -46,7 +46,9 @@ class Cursor {
   std::size_t pos_ = 0;
 };
 
-std::string at(std::uint64_t off) { return "at byte " + std::to_string(off); }
+std::string at(std::uint64_t off) {
+  return "at byte " + std::to_string(off);
+}
 
 bool decompress(std::string_view compression, std::string_view in, std::string& out,
                 std::string& why) {
@@ -89,14 +91,16 @@ class Walker {
     while (pos < s.size()) {
       const std::uint64_t off = base + pos;
       if (s.size() - pos < 9)
-        return fail((in_chunk ? "chunk records end inside a record header " : "truncated file: "
-                                                                              "a record header ") +
+        return fail((in_chunk ? "chunk records end inside a record header "
+                              : "truncated file: "
+                                "a record header ") +
                     at(off));
       const auto op = static_cast<std::uint8_t>(s[pos]);
-      const auto len = get<std::uint64_t>(reinterpret_cast<const unsigned char*>(s.data() + pos + 1));
+      const auto len =
+          get<std::uint64_t>(reinterpret_cast<const unsigned char*>(s.data() + pos + 1));
       if (len > s.size() - pos - 9)
         return fail((in_chunk ? std::string("a record in a chunk overruns it ")
-                              : "truncated file: record 0x" + hex(op) + " of " +
+                              : "truncated file: " + opName(op) + " record of " +
                                     std::to_string(len) + " bytes ") +
                     at(off) + " (" + std::to_string(s.size() - pos - 9) + " left)");
       const std::string_view content = s.substr(pos + 9, len);
@@ -112,6 +116,15 @@ class Walker {
   std::optional<std::uint64_t> footer_at_;
 
  private:
+  static std::string opName(std::uint8_t op) {
+    static const char* const kNames[] = {"",           "header",           "footer",
+                                         "schema",     "channel",          "message",
+                                         "chunk",      "message index",    "chunk index",
+                                         "attachment", "attachment index", "statistics",
+                                         "metadata",   "metadata index",   "summary offset",
+                                         "data end"};
+    return op < std::size(kNames) && op > 0 ? kNames[op] : "0x" + hex(op);
+  }
   static std::string hex(unsigned v) {
     std::ostringstream o;
     o << std::hex << v;
@@ -218,6 +231,10 @@ McapReadResult readMcap(std::string_view bytes, const McapReadOptions& options) 
   }
   const std::uint64_t f = *w.footer_at_;
   const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());
+  if (bytes.size() < f + 9 + 20 + kMagic.size()) {
+    r.error = "truncated file: the trailing magic after the footer " + at(f) + " is cut short";
+    return r;
+  }
   if (bytes.size() != f + 9 + 20 + kMagic.size() ||
       bytes.substr(bytes.size() - kMagic.size()) != kMagic) {
     r.error = "footer " + at(f) + " is not followed by the trailing magic at the end of the file";
@@ -238,8 +255,8 @@ McapReadResult readMcap(std::string_view bytes, const McapReadOptions& options) 
     }
   }
   if (r.statistics_messages && *r.statistics_messages != r.messages) {
-    r.error = "statistics say " + std::to_string(*r.statistics_messages) + " messages, the chunks hold " +
-              std::to_string(r.messages);
+    r.error = "statistics say " + std::to_string(*r.statistics_messages) +
+              " messages, the chunks hold " + std::to_string(r.messages);
     return r;
   }
   r.ok = true;

@@ -30,9 +30,9 @@ struct McapMessageView {
 };
 
 struct McapReadResult {
-  bool ok = false;     ///< the whole file read without a defect, footer included
-  std::string error;   ///< the first defect, naming its byte offset ("" when ok)
-  bool footer = false; ///< footer and trailing magic present
+  bool ok = false;      ///< the whole file read without a defect, footer included
+  std::string error;    ///< the first defect, naming its byte offset ("" when ok)
+  bool footer = false;  ///< footer and trailing magic present
   std::map<std::uint16_t, std::string> schemas;  ///< id -> name
   std::map<std::uint16_t, McapChannelInfo> channels;
   std::map<std::uint16_t, std::uint64_t> message_counts;  ///< messages read, per channel

@@ -6,9 +6,9 @@
 #include <string_view>
 
 #if defined(MORPHNAV_REPORT_JS) && defined(MORPHNAV_REPORT_CSS)
-#define MORPHNAV_INCBIN(sym, file)                                                         \
-  __asm__(".section .rodata\n.balign 16\n.global " #sym "_begin\n" #sym "_begin:\n.incbin \"" \
-          file "\"\n.global " #sym "_end\n" #sym "_end:\n.byte 0\n.previous\n")
+#define MORPHNAV_INCBIN(sym, file)                                                                 \
+  __asm__(".section .rodata\n.balign 16\n.global " #sym "_begin\n" #sym "_begin:\n.incbin \"" file \
+          "\"\n.global " #sym "_end\n" #sym "_end:\n.byte 0\n.previous\n")
 MORPHNAV_INCBIN(morphnav_report_js, MORPHNAV_REPORT_JS);
 MORPHNAV_INCBIN(morphnav_report_css, MORPHNAV_REPORT_CSS);
 extern "C" const char morphnav_report_js_begin[], morphnav_report_js_end[];

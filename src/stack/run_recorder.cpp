@@ -20,8 +20,12 @@ const fg::Rgba kGround = fg::Rgba::hex("#1f77b4"), kAir = fg::Rgba::hex("#d62728
                kTransition = fg::Rgba::hex("#2ca02c"), kWall = fg::Rgba::hex("#9e9e9e", 0.6),
                kGoal = fg::Rgba::hex("#ff7f0e");
 
-double r3(double v) { return std::round(v * 1000.0) / 1000.0; }
-json xyz(const core::Vec3& p) { return json::array({r3(p.x()), r3(p.y()), r3(p.z())}); }
+double r3(double v) {
+  return std::round(v * 1000.0) / 1000.0;
+}
+json xyz(const core::Vec3& p) {
+  return json::array({r3(p.x()), r3(p.y()), r3(p.z())});
+}
 const fg::Rgba& modeColour(const std::string& mode) {
   return mode == "air" ? kAir : mode == "transition" ? kTransition : kGround;
 }
@@ -33,13 +37,20 @@ json ownSchema(const std::string& name) {
     return {{"title", name},
             {"type", "object"},
             {"properties",
-             {{"t", num}, {"state", str}, {"mode", str}, {"goal", num}, {"leg", num},
+             {{"t", num},
+              {"state", str},
+              {"mode", str},
+              {"goal", num},
+              {"leg", num},
               {"reference", {{"type", {"array", "null"}}}}}}};
   if (name == "morphnav.Battery")
     return {{"title", name},
             {"type", "object"},
-            {"properties", {{"t", num}, {"energy_j", num}, {"power_w", num}, {"soc", num}, {"voltage", num}}}};
-  return {{"title", name}, {"type", "object"}, {"properties", {{"t", num}, {"mavlink", obj}, {"mcu", obj}}}};
+            {"properties",
+             {{"t", num}, {"energy_j", num}, {"power_w", num}, {"soc", num}, {"voltage", num}}}};
+  return {{"title", name},
+          {"type", "object"},
+          {"properties", {{"t", num}, {"mavlink", obj}, {"mcu", obj}}}};
 }
 
 json columns(std::initializer_list<const char*> names) {
@@ -106,7 +117,9 @@ RunRecorder::RunRecorder(const world::Scenario& scenario, const std::filesystem:
 
 RunRecorder::~RunRecorder() = default;
 
-std::uint64_t RunRecorder::messagesLogged() const { return mcap_ ? mcap_->messageCount() : 0; }
+std::uint64_t RunRecorder::messagesLogged() const {
+  return mcap_ ? mcap_->messageCount() : 0;
+}
 
 json RunRecorder::logCounts() const {
   if (!mcap_) return nullptr;
@@ -164,7 +177,8 @@ void RunRecorder::world(double t, const world::World& w) {
   entities.push_back(std::move(goals));
   const core::Aabb& b = w.bounds();
   world_ = {{"bounds", {{"min", xyz(b.min)}, {"max", xyz(b.max)}}}, {"solids", std::move(solids)}};
-  if (mcap_) logJson(channel("/world", "foxglove.SceneUpdate"), t, fg::sceneUpdate(t, entities, true));
+  if (mcap_)
+    logJson(channel("/world", "foxglove.SceneUpdate"), t, fg::sceneUpdate(t, entities, true));
 }
 
 void RunRecorder::step(const RecorderSample& s, const mission::Executive& exec) {
@@ -209,7 +223,8 @@ void RunRecorder::step(const RecorderSample& s, const mission::Executive& exec) 
     est_["yaw"].push_back(r3(s.estimate->yaw()));
   }
   if (!mcap_) return;
-  logJson(channel("/pose/truth", "foxglove.PoseInFrame"), s.t, fg::poseInFrame(s.t, kMapFrame, s.truth));
+  logJson(channel("/pose/truth", "foxglove.PoseInFrame"), s.t,
+          fg::poseInFrame(s.t, kMapFrame, s.truth));
   const core::Pose3 believed = s.estimate ? *s.estimate : s.truth;
   if (s.estimate)
     logJson(channel("/pose/estimate", "foxglove.PoseInFrame"), s.t,
@@ -225,7 +240,10 @@ void RunRecorder::step(const RecorderSample& s, const mission::Executive& exec) 
            {"leg", exec.legIndex()},
            {"reference", ref ? xyz(*ref) : json(nullptr)}});
   logJson(channel("/battery", "morphnav.Battery"), s.t,
-          {{"t", s.t}, {"energy_j", s.energy_j}, {"power_w", s.power_w}, {"soc", s.soc},
+          {{"t", s.t},
+           {"energy_j", s.energy_j},
+           {"power_w", s.power_w},
+           {"soc", s.soc},
            {"voltage", s.voltage}});
 }
 
@@ -249,11 +267,10 @@ void RunRecorder::plan(double t, const mission::Executive& exec) {
       exec.state() == mission::State::kDriving)
     return;
   plan_key_ = key.str();
-  const core::Vec3 here = traj_["t"].empty()
-                              ? scenario_.start.position
-                              : core::Vec3(traj_["x"].back().get<double>(),
-                                           traj_["y"].back().get<double>(),
-                                           traj_["z"].back().get<double>());
+  const core::Vec3 here = traj_["t"].empty() ? scenario_.start.position
+                                             : core::Vec3(traj_["x"].back().get<double>(),
+                                                          traj_["y"].back().get<double>(),
+                                                          traj_["z"].back().get<double>());
   json segs = planSegments(exec, here);
   const auto& log = exec.transitions();
   const std::string reason = log.empty() ? "" : log.back().reason;
@@ -285,7 +302,8 @@ void RunRecorder::maps(double t, const mapping::ScenarioMaps& maps, bool changed
       cloud.emplace_back(static_cast<float>(it.getX()), static_cast<float>(it.getY()),
                          static_cast<float>(it.getZ()));
   if (cloud.size() > params_.max_cloud_points) {
-    const std::size_t stride = (cloud.size() + params_.max_cloud_points - 1) / params_.max_cloud_points;
+    const std::size_t stride =
+        (cloud.size() + params_.max_cloud_points - 1) / params_.max_cloud_points;
     std::vector<Eigen::Vector3f> sub;
     for (std::size_t i = 0; i < cloud.size(); i += stride)
       sub.push_back(cloud[i]);
@@ -320,8 +338,9 @@ void RunRecorder::roadmap(double t, const planning::MultiModalPlanner& mm) {
         if (e->to > i) edges[air].emplace_back(static_cast<std::uint32_t>(i), e->to);
   }
   const std::size_t total = edges[0].size() + edges[1].size();
-  const std::size_t stride = std::max<std::size_t>(1, (total + params_.max_roadmap_edges - 1) /
-                                                          std::max<std::size_t>(1, params_.max_roadmap_edges));
+  const std::size_t stride =
+      std::max<std::size_t>(1, (total + params_.max_roadmap_edges - 1) /
+                                   std::max<std::size_t>(1, params_.max_roadmap_edges));
   json list = json::array();
   json e = fg::entity(t, kMapFrame, "roadmap");
   for (int air = 0; air < 2; ++air) {
@@ -333,18 +352,22 @@ void RunRecorder::roadmap(double t, const planning::MultiModalPlanner& mm) {
       seg.push_back(rm.nodes[b].position);
     }
     if (!seg.empty())
-      e["lines"].push_back(fg::line(seg, air ? fg::Rgba{kAir.r, kAir.g, kAir.b, 0.25}
-                                             : fg::Rgba{kGround.r, kGround.g, kGround.b, 0.25},
+      e["lines"].push_back(fg::line(seg,
+                                    air ? fg::Rgba{kAir.r, kAir.g, kAir.b, 0.25}
+                                        : fg::Rgba{kGround.r, kGround.g, kGround.b, 0.25},
                                     0.01, 2));
   }
   roadmap_ = {{"nodes", std::move(nodes)}, {"edges", std::move(list)}};
-  if (mcap_) logJson(channel("/roadmap", "foxglove.SceneUpdate"), t, fg::sceneUpdate(t, {std::move(e)}, true));
+  if (mcap_)
+    logJson(channel("/roadmap", "foxglove.SceneUpdate"), t,
+            fg::sceneUpdate(t, {std::move(e)}, true));
 }
 
 void RunRecorder::links(double t, const RecorderLinks& l) {
   if (!linksDue(t)) return;
   next_link_t_ = t + params_.link_period_s;
-  logJson(channel("/links", "morphnav.LinkStats"), t, {{"t", t}, {"mavlink", l.mavlink}, {"mcu", l.mcu}});
+  logJson(channel("/links", "morphnav.LinkStats"), t,
+          {{"t", t}, {"mavlink", l.mavlink}, {"mcu", l.mcu}});
 }
 
 json RunRecorder::finish(double t, const mission::Executive& exec) {
@@ -353,12 +376,9 @@ json RunRecorder::finish(double t, const mission::Executive& exec) {
   if (mcap_) {
     mcap_->close();
   }
-  return {{"world", world_},
-          {"tolerance", {{"xy", p.arrival_xy_m}, {"z", p.arrival_z_m}}},
-          {"trajectory", traj_},
-          {"estimate", est_["t"].empty() ? json(nullptr) : est_},
-          {"plans", plans_},
-          {"roadmap", roadmap_},
+  return {{"world", world_},        {"tolerance", {{"xy", p.arrival_xy_m}, {"z", p.arrival_z_m}}},
+          {"trajectory", traj_},    {"estimate", est_["t"].empty() ? json(nullptr) : est_},
+          {"plans", plans_},        {"roadmap", roadmap_},
           {"occupancy", occupancy_}};
 }
 

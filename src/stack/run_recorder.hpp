@@ -31,8 +31,8 @@ struct RecorderParams {
   double map_period_s = 2.0;
   double link_period_s = 1.0;
   double flush_period_s = 5.0;  ///< simulated seconds between chunk writes (a killed run's loss)
-  std::size_t max_cloud_points = 60000;      ///< occupancy cloud, subsampled above this
-  std::size_t max_roadmap_edges = 30000;     ///< roadmap drawn, subsampled above this
+  std::size_t max_cloud_points = 60000;   ///< occupancy cloud, subsampled above this
+  std::size_t max_roadmap_edges = 30000;  ///< roadmap drawn, subsampled above this
 };
 
 /// The ground truth and estimate of one sample.
@@ -90,7 +90,7 @@ class RunRecorder {
   std::size_t transitions_logged_ = 0;
   // Report data.
   nlohmann::json traj_, est_, plans_ = nlohmann::json::array(), roadmap_ = nullptr,
-                           occupancy_ = nullptr, world_ = nullptr;
+                              occupancy_ = nullptr, world_ = nullptr;
   std::string plan_key_;  ///< the last plan recorded, to see a new one
 };
 
