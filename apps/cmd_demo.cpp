@@ -138,6 +138,9 @@ void registerDemoCommand(CLI::App& app, int& exit_code) {
         std::cout << "\nthe robot perceiving (SLAM + online map) against the omniscient run:\n";
         c.print(std::cout);
       }
+      if (!out->empty())
+        std::cout << "run directories and report.html in " << *out << " (morphnav view " << *out
+                  << " serves the report; log.mcap per policy opens in Foxglove)\n";
       if (runs.size() == 2 && runs[0].measuredTotal() > 0)
         std::cout << "energy-optimal uses "
                   << fmt(100.0 * (1.0 - runs[1].measuredTotal() / runs[0].measuredTotal()), 1)

@@ -3,7 +3,9 @@
 # missing) and configures + builds one build tree.
 #
 #   scripts/bootstrap.sh [--build-dir DIR] [--type Release|Debug|RelWithDebInfo] [--sanitize]
-#                        [--werror] [--no-build] [--target TARGET]...
+#                        [--werror] [--no-build] [--target TARGET]... [--browser]
+#
+# --browser: also Debian's Chromium, which the report's browser test drives (scripts/test.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -12,6 +14,7 @@ build_type=Release
 sanitize=OFF
 werror=OFF
 do_build=1
+browser=0
 targets=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -21,6 +24,7 @@ while [ $# -gt 0 ]; do
     --werror) werror=ON; shift ;;
     --no-build) do_build=0; shift ;;
     --target) targets+=(--target "$2"); shift 2 ;;
+    --browser) browser=1; shift ;;
     *) echo "bootstrap: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -37,8 +41,10 @@ packages=(
   libboost-graph-dev libompl-dev libboost-serialization-dev libboost-filesystem-dev
   libboost-system-dev
   libopencv-dev libceres-dev
+  libzstd-dev liblz4-dev zlib1g-dev
   nodejs npm
 )
+if [ "$browser" = 1 ]; then packages+=(chromium); fi
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
@@ -60,8 +66,15 @@ if [ ${#missing[@]} -gt 0 ]; then
   $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
 fi
 
-# MAVLink interop test peer (node-mavlink, tests only): installed from the committed lock file.
-if [ ! -d tests/interop/node_modules ]; then (cd tests/interop && npm ci --no-audit --no-fund >&2); fi
+# npm packages, from the committed lock files (nothing is fetched at build or run time after
+# this): the report page's build (three.js, uPlot, esbuild; playwright-core for its browser
+# test) and the test-only interop peers (node-mavlink, @mcap/core, @foxglove/schemas, ajv).
+# Re-installed when a lock file is newer than its node_modules.
+for dir in web/report tests/interop; do
+  if [ ! -d "$dir/node_modules" ] || [ "$dir/package-lock.json" -nt "$dir/node_modules" ]; then
+    (cd "$dir" && npm ci --no-audit --no-fund >&2 && touch node_modules)
+  fi
+done
 
 [ "$do_build" = 1 ] || exit 0
 

@@ -5,4 +5,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/bootstrap.sh --target morphnav
-exec build/release/apps/morphnav demo "$@"
+# The run directories (summary.json, trajectory.csv, log.mcap, report.html) go to build/demo
+# unless the arguments name another --out.
+case " $* " in
+  *" --out "*|*" --out="*) exec build/release/apps/morphnav demo "$@" ;;
+  *) exec build/release/apps/morphnav demo --out build/demo "$@" ;;
+esac

@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$(date +%s)
 
-scripts/bootstrap.sh --werror
+scripts/bootstrap.sh --werror --browser
 ctest --test-dir build/release --output-on-failure -j2 --timeout 600
 
 # Sanitizer pass: only the tests labelled `sanitize` (parsers, codecs, simulator).

@@ -2,7 +2,7 @@
 add_custom_target(morphnav_sanitize_tests)
 
 # One test executable per folder (tests/<folder>/CMakeLists.txt); folders not yet present are skipped.
-foreach(folder IN LISTS MORPHNAV_FOLDERS ITEMS cli)
+foreach(folder IN LISTS MORPHNAV_FOLDERS ITEMS cli web)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt)
     add_subdirectory(${folder})
   endif()

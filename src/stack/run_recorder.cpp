@@ -60,24 +60,25 @@ json columns(std::initializer_list<const char*> names) {
   return o;
 }
 
-/// The legs as segments coloured by mode (the active drive leg along its A* path).
-json planSegments(const mission::Executive& exec, const core::Vec3& here) {
+/// The legs as segments coloured by mode; a drive leg along its grid A* path once it has one.
+json planSegments(const std::vector<mission::Leg>& legs, const core::Vec3& start,
+                  const std::map<std::size_t, std::vector<core::Vec2>>& drive_paths) {
   json segs = json::array();
-  core::Vec3 prev = here;
-  const auto& legs = exec.legs();
-  for (std::size_t i = exec.legIndex(); i < legs.size(); ++i) {
+  core::Vec3 prev = start;
+  for (std::size_t i = 0; i < legs.size(); ++i) {
     const mission::Leg& l = legs[i];
     json pts = json::array();
     std::string mode = "ground";
     switch (l.kind) {
-      case mission::Leg::Kind::kDrive:
+      case mission::Leg::Kind::kDrive: {
         pts.push_back(xyz(prev));
-        if (i == exec.legIndex() && !exec.drivePath().empty()) {
-          for (const auto& p : exec.drivePath())
+        const auto path = drive_paths.find(i);
+        if (path != drive_paths.end())
+          for (const auto& p : path->second)
             pts.push_back(xyz({p.x(), p.y(), l.target.z()}));
-        }
         pts.push_back(xyz(l.target));
         break;
+      }
       case mission::Leg::Kind::kMorph:
         mode = "transition";
         pts.push_back(xyz(l.target));
@@ -248,37 +249,44 @@ void RunRecorder::step(const RecorderSample& s, const mission::Executive& exec) 
 }
 
 void RunRecorder::plan(double t, const mission::Executive& exec) {
-  if (exec.legs().empty() || exec.legIndex() >= exec.legs().size()) return;
-  // A plan is new when its legs (from the current one on) or the drive path changed.
+  const auto& legs = exec.legs();
+  if (legs.empty()) return;
+  // A new plan: other legs (a goal's plan, or a re-plan). The same plan refined: the grid A*
+  // path of a drive leg once it starts (or is re-planned) — kept per leg, so that the record a
+  // goal ends with shows every drive as driven.
   std::ostringstream key;
-  key << exec.legs().size() << ':' << exec.legIndex() << ':' << exec.drivePath().size();
-  for (std::size_t i = exec.legIndex(); i < exec.legs().size(); ++i) {
-    const auto& l = exec.legs()[i];
-    key << '|' << static_cast<int>(l.kind) << ',' << r3(l.target.x()) << ',' << r3(l.target.y())
-        << ',' << l.route.size();
+  for (const auto& l : legs) {
+    key << static_cast<int>(l.kind) << ',' << r3(l.target.x()) << ',' << r3(l.target.y()) << ','
+        << r3(l.target.z()) << ',' << l.route.size() << '|';
   }
-  if (!exec.drivePath().empty())
-    key << '#' << r3(exec.drivePath().back().x()) << ',' << r3(exec.drivePath().back().y());
-  if (key.str() == plan_key_) return;
-  // The drive path appears a tick after its leg starts: a plan whose drive leg has no path yet
-  // is recorded once it has one.
-  const auto& cur = exec.legs()[exec.legIndex()];
-  if (cur.kind == mission::Leg::Kind::kDrive && exec.drivePath().empty() &&
-      exec.state() == mission::State::kDriving)
-    return;
-  plan_key_ = key.str();
-  const core::Vec3 here = traj_["t"].empty() ? scenario_.start.position
-                                             : core::Vec3(traj_["x"].back().get<double>(),
-                                                          traj_["y"].back().get<double>(),
-                                                          traj_["z"].back().get<double>());
-  json segs = planSegments(exec, here);
-  const auto& log = exec.transitions();
-  const std::string reason = log.empty() ? "" : log.back().reason;
+  const bool new_plan = key.str() != plan_key_;
+  bool refined = false;
+  if (new_plan) {
+    plan_key_ = key.str();
+    drive_paths_.clear();
+    plan_start_ = traj_["t"].empty()
+                      ? scenario_.start.position
+                      : core::Vec3(traj_["x"].back().get<double>(), traj_["y"].back().get<double>(),
+                                   traj_["z"].back().get<double>());
+  }
+  const std::size_t i = exec.legIndex();
+  if (i < legs.size() && legs[i].kind == mission::Leg::Kind::kDrive && !exec.drivePath().empty()) {
+    auto& known = drive_paths_[i];
+    if (known != exec.drivePath()) {
+      known = exec.drivePath();
+      refined = true;
+    }
+  }
+  if (!new_plan && !refined) return;
+  std::size_t goal = 0;
+  while (goal < exec.goals().size() && exec.goals()[goal].reached)
+    ++goal;
+  json segs = planSegments(legs, plan_start_, drive_paths_);
   if (mcap_) {
     json e = fg::entity(t, kMapFrame, "plan");
-    for (const auto& s : segs) {
-      const auto pts = points(s["points"]);
-      const std::string mode = s["mode"];
+    for (const auto& sg : segs) {
+      const auto pts = points(sg["points"]);
+      const std::string mode = sg["mode"];
       if (pts.size() == 1) {
         e["spheres"].push_back(fg::sphere(pts.front(), 0.25, modeColour(mode)));
       } else {
@@ -287,7 +295,15 @@ void RunRecorder::plan(double t, const mission::Executive& exec) {
     }
     logJson(channel("/plan", "foxglove.SceneUpdate"), t, fg::sceneUpdate(t, {std::move(e)}, true));
   }
-  plans_.push_back({{"t", r3(t)}, {"reason", reason}, {"segments", std::move(segs)}});
+  if (new_plan || plans_.empty()) {
+    const auto& log = exec.transitions();
+    plans_.push_back({{"t", r3(t)},
+                      {"goal", goal},
+                      {"reason", log.empty() ? "" : log.back().reason},
+                      {"segments", std::move(segs)}});
+  } else {
+    plans_.back()["segments"] = std::move(segs);
+  }
 }
 
 void RunRecorder::maps(double t, const mapping::ScenarioMaps& maps, bool changed, bool force) {

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -91,7 +92,9 @@ class RunRecorder {
   // Report data.
   nlohmann::json traj_, est_, plans_ = nlohmann::json::array(), roadmap_ = nullptr,
                               occupancy_ = nullptr, world_ = nullptr;
-  std::string plan_key_;  ///< the last plan recorded, to see a new one
+  std::string plan_key_;  ///< the legs of the last plan recorded, to see a new one
+  core::Vec3 plan_start_ = core::Vec3::Zero();
+  std::map<std::size_t, std::vector<core::Vec2>> drive_paths_;  ///< leg -> its A* path
 };
 
 }  // namespace morphnav::stack
