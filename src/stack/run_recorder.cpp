@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "bridge/foxglove.hpp"
+#include "core/clock.hpp"
 
 namespace morphnav::stack {
 
@@ -14,11 +15,24 @@ namespace fg = bridge::foxglove;
 
 namespace {
 
+/// Adds the calling thread's CPU time of its scope to `total_ms` (what recording costs).
+class CpuTimer {
+ public:
+  explicit CpuTimer(double& total_ms) : total_(total_ms), t0_(core::threadCpuMs()) {}
+  ~CpuTimer() { total_ += core::threadCpuMs() - t0_; }
+  CpuTimer(const CpuTimer&) = delete;
+  CpuTimer& operator=(const CpuTimer&) = delete;
+
+ private:
+  double& total_;
+  double t0_;
+};
+
 constexpr const char* kMapFrame = "map";
 // The report's colour contract (web/report/DATA_FORMAT.md), also used in the log.
 const fg::Rgba kGround = fg::Rgba::hex("#1f77b4"), kAir = fg::Rgba::hex("#d62728"),
                kTransition = fg::Rgba::hex("#2ca02c"), kWall = fg::Rgba::hex("#9e9e9e", 0.6),
-               kGoal = fg::Rgba::hex("#ff7f0e");
+               kGoal = fg::Rgba::hex("#ff7f0e"), kTrajectory = fg::Rgba::hex("#ff7f0e");
 
 double r3(double v) {
   return std::round(v * 1000.0) / 1000.0;
@@ -132,6 +146,8 @@ json RunRecorder::logCounts() const {
           {"schemas", mcap_->schemaCount()},
           {"channels", channels_.size()},
           {"chunks", mcap_->chunkCount()},
+          {"bytes", mcap_->bytesWritten()},
+          {"recorder_cpu_ms", cpu_ms_},
           {"topics", topics}};
 }
 
@@ -183,6 +199,7 @@ void RunRecorder::world(double t, const world::World& w) {
 }
 
 void RunRecorder::step(const RecorderSample& s, const mission::Executive& exec) {
+  const CpuTimer timer(cpu_ms_);
   // Transitions as they happen (foxglove.Log: the Log panel lists the mission's story).
   const auto& log = exec.transitions();
   for (; transitions_logged_ < log.size(); ++transitions_logged_) {
@@ -226,6 +243,7 @@ void RunRecorder::step(const RecorderSample& s, const mission::Executive& exec) 
   if (!mcap_) return;
   logJson(channel("/pose/truth", "foxglove.PoseInFrame"), s.t,
           fg::poseInFrame(s.t, kMapFrame, s.truth));
+  trajectoryPiece(s.t, s.truth.position, false);
   const core::Pose3 believed = s.estimate ? *s.estimate : s.truth;
   if (s.estimate)
     logJson(channel("/pose/estimate", "foxglove.PoseInFrame"), s.t,
@@ -246,6 +264,19 @@ void RunRecorder::step(const RecorderSample& s, const mission::Executive& exec) 
            {"power_w", s.power_w},
            {"soc", s.soc},
            {"voltage", s.voltage}});
+}
+
+void RunRecorder::trajectoryPiece(double t, const core::Vec3& p, bool last) {
+  // The executed path as one entity per second of it (entities stay until deleted), so the log
+  // grows with the path instead of re-sending it whole.
+  piece_.push_back(p);
+  if (piece_.size() < 2 || (!last && t + 1e-9 < next_piece_t_)) return;
+  next_piece_t_ = t + 1.0;
+  json e = fg::entity(t, kMapFrame, "trajectory/" + std::to_string(pieces_++));
+  e["lines"].push_back(fg::line(piece_, kTrajectory, 0.03));
+  logJson(channel("/trajectory", "foxglove.SceneUpdate"), t,
+          fg::sceneUpdate(t, {std::move(e)}, false));
+  piece_ = {piece_.back()};  // the next piece starts where this one ends
 }
 
 void RunRecorder::plan(double t, const mission::Executive& exec) {
@@ -308,7 +339,9 @@ void RunRecorder::plan(double t, const mission::Executive& exec) {
 
 void RunRecorder::maps(double t, const mapping::ScenarioMaps& maps, bool changed, bool force) {
   map_pending_ = map_pending_ || changed;
-  if (!force && (!map_pending_ || t + 1e-9 < next_map_t_)) return;
+  // Without a log only the end matters (the report's occupancy).
+  if (!force && (!mcap_ || !map_pending_ || t + 1e-9 < next_map_t_)) return;
+  const CpuTimer timer(cpu_ms_);
   map_pending_ = false;
   next_map_t_ = t + params_.map_period_s;
   std::vector<Eigen::Vector3f> cloud;
@@ -325,10 +358,12 @@ void RunRecorder::maps(double t, const mapping::ScenarioMaps& maps, bool changed
       sub.push_back(cloud[i]);
     cloud.swap(sub);
   }
-  json pts = json::array();
-  for (const auto& p : cloud)
-    pts.push_back(xyz(p.cast<double>()));
-  occupancy_ = {{"resolution", maps.occupancy.resolution()}, {"points", std::move(pts)}};
+  if (force) {
+    json pts = json::array();
+    for (const auto& p : cloud)
+      pts.push_back(xyz(p.cast<double>()));
+    occupancy_ = {{"resolution", maps.occupancy.resolution()}, {"points", std::move(pts)}};
+  }
   if (!mcap_) return;
   logJson(channel("/map/occupancy", "foxglove.PointCloud"), t, fg::pointCloud(t, kMapFrame, cloud));
   const auto& cm = maps.costmap.costmap();
@@ -339,55 +374,89 @@ void RunRecorder::maps(double t, const mapping::ScenarioMaps& maps, bool changed
 }
 
 void RunRecorder::roadmap(double t, const planning::MultiModalPlanner& mm) {
-  const auto& rm = mm.roadmap();
+  const CpuTimer timer(cpu_ms_);
+  roadmap_src_ = &mm;
+  roadmap_pending_ = true;
+  logRoadmap(t, false);
+}
+
+void RunRecorder::logRoadmap(double t, bool force) {
+  // A live roadmap is rebuilt before most plans: logged at most every map period, the last one
+  // always (finish).
+  if (!mcap_ || !roadmap_pending_ || !roadmap_src_ || (!force && t + 1e-9 < next_roadmap_t_))
+    return;
+  roadmap_pending_ = false;
+  next_roadmap_t_ = t + params_.map_period_s;
+  json e = fg::entity(t, kMapFrame, "roadmap");
+  const auto lists = roadmapEdges(roadmap_src_->roadmap());
+  for (int air = 0; air < 2; ++air) {
+    std::vector<core::Vec3> seg;
+    for (const auto& [a, b] : lists[air]) {
+      seg.push_back(roadmap_src_->roadmap().nodes[a].position);
+      seg.push_back(roadmap_src_->roadmap().nodes[b].position);
+    }
+    const fg::Rgba& c = air ? kAir : kGround;
+    if (!seg.empty()) e["lines"].push_back(fg::line(seg, {c.r, c.g, c.b, 0.25}, 0.01, 2));
+  }
+  logJson(channel("/roadmap", "foxglove.SceneUpdate"), t, fg::sceneUpdate(t, {std::move(e)}, true));
+}
+
+RunRecorder::EdgeLists RunRecorder::roadmapEdges(const planning::Roadmap& rm) const {
+  // Each undirected edge once per mode, subsampled evenly to the drawing budget.
+  EdgeLists lists;
+  for (int air = 0; air < 2; ++air) {
+    const auto& adj = rm.adjacency(air == 1);
+    for (std::size_t i = 0; i + 1 < adj.offsets.size(); ++i)
+      for (const auto* e = adj.begin(i); e != adj.end(i); ++e)
+        if (e->to > i) lists[air].emplace_back(static_cast<std::uint32_t>(i), e->to);
+  }
+  const std::size_t total = lists[0].size() + lists[1].size();
+  const std::size_t budget = std::max<std::size_t>(1, params_.max_roadmap_edges);
+  const std::size_t stride = (total + budget - 1) / budget;
+  if (stride <= 1) return lists;
+  for (auto& l : lists) {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> kept;
+    for (std::size_t k = 0; k < l.size(); k += stride)
+      kept.push_back(l[k]);
+    l.swap(kept);
+  }
+  return lists;
+}
+
+json RunRecorder::roadmapJson() const {
+  if (!roadmap_src_) return nullptr;
+  const auto& rm = roadmap_src_->roadmap();
   json nodes = json::array();
   for (const auto& n : rm.nodes) {
     json v = xyz(n.position);
     v.push_back(n.kind == planning::NodeKind::kAir ? 1 : 0);
     nodes.push_back(std::move(v));
   }
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges[2];
-  for (int air = 0; air < 2; ++air) {
-    const auto& adj = rm.adjacency(air == 1);
-    for (std::size_t i = 0; i + 1 < adj.offsets.size(); ++i)
-      for (const auto* e = adj.begin(i); e != adj.end(i); ++e)
-        if (e->to > i) edges[air].emplace_back(static_cast<std::uint32_t>(i), e->to);
-  }
-  const std::size_t total = edges[0].size() + edges[1].size();
-  const std::size_t stride =
-      std::max<std::size_t>(1, (total + params_.max_roadmap_edges - 1) /
-                                   std::max<std::size_t>(1, params_.max_roadmap_edges));
   json list = json::array();
-  json e = fg::entity(t, kMapFrame, "roadmap");
-  for (int air = 0; air < 2; ++air) {
-    std::vector<core::Vec3> seg;
-    for (std::size_t k = 0; k < edges[air].size(); k += stride) {
-      const auto [a, b] = edges[air][k];
+  for (const auto& l : roadmapEdges(rm))
+    for (const auto& [a, b] : l)
       list.push_back({a, b});
-      seg.push_back(rm.nodes[a].position);
-      seg.push_back(rm.nodes[b].position);
-    }
-    if (!seg.empty())
-      e["lines"].push_back(fg::line(seg,
-                                    air ? fg::Rgba{kAir.r, kAir.g, kAir.b, 0.25}
-                                        : fg::Rgba{kGround.r, kGround.g, kGround.b, 0.25},
-                                    0.01, 2));
-  }
-  roadmap_ = {{"nodes", std::move(nodes)}, {"edges", std::move(list)}};
-  if (mcap_)
-    logJson(channel("/roadmap", "foxglove.SceneUpdate"), t,
-            fg::sceneUpdate(t, {std::move(e)}, true));
+  return {{"nodes", std::move(nodes)}, {"edges", std::move(list)}};
 }
 
 void RunRecorder::links(double t, const RecorderLinks& l) {
   if (!linksDue(t)) return;
+  const CpuTimer timer(cpu_ms_);
   next_link_t_ = t + params_.link_period_s;
   logJson(channel("/links", "morphnav.LinkStats"), t,
           {{"t", t}, {"mavlink", l.mavlink}, {"mcu", l.mcu}});
 }
 
 json RunRecorder::finish(double t, const mission::Executive& exec) {
+  const CpuTimer timer(cpu_ms_);
   plan(t, exec);
+  if (mcap_ && !traj_["t"].empty())
+    trajectoryPiece(t,
+                    {traj_["x"].back().get<double>(), traj_["y"].back().get<double>(),
+                     traj_["z"].back().get<double>()},
+                    true);
+  logRoadmap(t, true);
+  roadmap_ = roadmapJson();
   const auto& p = exec.params();
   if (mcap_) {
     mcap_->close();

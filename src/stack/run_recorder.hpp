@@ -6,8 +6,9 @@
 //
 // Sampling is on simulated time: poses, state and battery at `pose_rate_hz`; maps when they
 // changed, at most every `map_period_s`; a plan whenever the executive's legs or drive path
-// change. Cost (cast_arena demo): see src/stack/README.md ("Logs and report").
+// change. Cost on the demo: src/bridge/README.md ("What the log costs").
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -65,6 +66,7 @@ class RunRecorder {
   /// The map the executive plans on, when it may have changed.
   /// `force`: now, whatever the period (the end of the run).
   void maps(double t, const mapping::ScenarioMaps& maps, bool changed, bool force = false);
+  /// The roadmap the executive plans on, after each build; `mm` must outlive finish().
   void roadmap(double t, const planning::MultiModalPlanner& mm);
   bool linksDue(double t) const { return mcap_ && t + 1e-9 >= next_link_t_; }
   void links(double t, const RecorderLinks& l);
@@ -80,6 +82,11 @@ class RunRecorder {
  private:
   void logJson(std::uint16_t channel, double t, const nlohmann::json& msg);
   void plan(double t, const mission::Executive& exec);
+  void trajectoryPiece(double t, const core::Vec3& p, bool last);
+  void logRoadmap(double t, bool force);
+  using EdgeLists = std::array<std::vector<std::pair<std::uint32_t, std::uint32_t>>, 2>;
+  EdgeLists roadmapEdges(const planning::Roadmap& rm) const;  ///< [ground, air]
+  nlohmann::json roadmapJson() const;
   std::uint16_t channel(const std::string& topic, const std::string& schema_name);
 
   const world::Scenario& scenario_;
@@ -92,6 +99,13 @@ class RunRecorder {
   // Report data.
   nlohmann::json traj_, est_, plans_ = nlohmann::json::array(), roadmap_ = nullptr,
                               occupancy_ = nullptr, world_ = nullptr;
+  std::vector<core::Vec3> piece_;  ///< executed path since the last /trajectory message
+  double next_piece_t_ = 1.0;
+  int pieces_ = 0;
+  const planning::MultiModalPlanner* roadmap_src_ = nullptr;
+  bool roadmap_pending_ = false;
+  double next_roadmap_t_ = 0.0;
+  double cpu_ms_ = 0.0;   ///< CPU of the mission thread spent recording (logCounts)
   std::string plan_key_;  ///< the legs of the last plan recorded, to see a new one
   core::Vec3 plan_start_ = core::Vec3::Zero();
   std::map<std::size_t, std::vector<core::Vec2>> drive_paths_;  ///< leg -> its A* path

@@ -74,8 +74,8 @@ TEST(RunLog, McapCoreReadsWhatTheRunSaysItWroteAndEveryMessageMatchesFoxglovesSc
   EXPECT_EQ(check["schemas"], log["schemas"]);
   // The topics a Foxglove layout needs are all there.
   for (const char* t :
-       {"/tf", "/pose/truth", "/world", "/plan", "/roadmap", "/map/occupancy", "/map/costmap",
-        "/executive/transitions", "/executive/state", "/battery", "/links"})
+       {"/tf", "/pose/truth", "/world", "/plan", "/trajectory", "/roadmap", "/map/occupancy",
+        "/map/costmap", "/executive/transitions", "/executive/state", "/battery", "/links"})
     EXPECT_GT(check["topics"].value(t, 0), 0) << t;
   // One transition message per executive transition.
   EXPECT_EQ(check["topics"]["/executive/transitions"], summary["transitions"].size());
