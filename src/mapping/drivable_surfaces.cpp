@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/portable_random.hpp"
+
 namespace morphnav::mapping {
 
 DrivableSurfaces::DrivableSurfaces(const Costmap2D& cm, const std::vector<float>& dist,
@@ -88,11 +90,10 @@ int DrivableSurfaces::surfaceAt(double x, double y) const {
 }
 
 core::Vec3 DrivableSurfaces::pointIn(int cell, std::mt19937_64& rng) const {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
   const int mx = cell % size_x_, my = cell / size_x_;
   // Jitter inside the cell, staying off its far edges so the point maps back to this cell.
-  const double x = origin_.x() + (mx + 0.001 + 0.998 * u(rng)) * resolution_;
-  const double y = origin_.y() + (my + 0.001 + 0.998 * u(rng)) * resolution_;
+  const double x = origin_.x() + (mx + 0.001 + 0.998 * core::uniformUnit(rng)) * resolution_;
+  const double y = origin_.y() + (my + 0.001 + 0.998 * core::uniformUnit(rng)) * resolution_;
   return {x, y, double(elevation_[cell])};
 }
 
@@ -101,8 +102,7 @@ core::Vec3 DrivableSurfaces::sample(int surface, std::mt19937_64& rng) const {
     throw std::out_of_range("DrivableSurfaces::sample: no surface " + std::to_string(surface));
   }
   const auto& cells = surfaces_[surface].cells;
-  std::uniform_int_distribution<std::size_t> pick(0, cells.size() - 1);
-  return pointIn(cells[pick(rng)], rng);
+  return pointIn(cells[core::uniformIndex(rng, cells.size())], rng);
 }
 
 core::Vec3 DrivableSurfaces::sampleAny(std::mt19937_64& rng, int* id) const {
@@ -110,7 +110,7 @@ core::Vec3 DrivableSurfaces::sampleAny(std::mt19937_64& rng, int* id) const {
   for (const auto& s : surfaces_)
     total += s.cells.size();
   if (total == 0) throw std::out_of_range("DrivableSurfaces::sampleAny: no surface");
-  std::size_t k = std::uniform_int_distribution<std::size_t>(0, total - 1)(rng);
+  std::size_t k = core::uniformIndex(rng, total);
   for (const auto& s : surfaces_) {
     if (k < s.cells.size()) {
       if (id) *id = s.id;

@@ -8,6 +8,8 @@
 #include <random>
 #include <thread>
 
+#include "core/portable_random.hpp"
+
 namespace morphnav::planning {
 namespace {
 
@@ -523,12 +525,16 @@ void sampleAir(const MmPrmContext& ctx, const MmPrmParams& params, core::Aabb bo
   box.min = box.min.cwiseMax(core::Vec3(ctx.bounds.min.x() + r, ctx.bounds.min.y() + r, z_lo));
   box.max = box.max.cwiseMin(core::Vec3(ctx.bounds.max.x() - r, ctx.bounds.max.y() - r, z_hi));
   if ((box.max.array() <= box.min.array()).any()) return;
-  std::uniform_real_distribution<double> ux(box.min.x(), box.max.x()), uy(box.min.y(), box.max.y()),
-      uz(box.min.z(), box.max.z());
   const long max_attempts = 50L * std::max(count, 1);
   int made = 0;
   for (long k = 0; k < max_attempts && made < count; ++k) {
-    const core::Vec3 p(ux(rng), uy(rng), uz(rng));
+    // z, y, x: the order in which GCC evaluated the three draws when they were constructor
+    // arguments (unspecified in C++), kept so that this toolchain's roadmaps did not change;
+    // written as statements, it is now the same for every compiler.
+    const double z = core::uniformReal(rng, box.min.z(), box.max.z());
+    const double y = core::uniformReal(rng, box.min.y(), box.max.y());
+    const double x = core::uniformReal(rng, box.min.x(), box.max.x());
+    const core::Vec3 p(x, y, z);
     if (!ctx.air->stateValid(p)) continue;
     RoadmapNode n;
     n.kind = NodeKind::kAir;

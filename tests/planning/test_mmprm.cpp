@@ -719,3 +719,33 @@ TEST(Roadmap, RepairAfterAMapChangeLeavesNoStaleEdges) {
     EXPECT_GT(checked, 10000u);
   }
 }
+TEST(MmPrm, ASeedGivesTheseNodesOnEveryToolchain) {
+  // Sampling draws from core/portable_random.hpp on std::mt19937_64 (both fixed bit for bit),
+  // so these coordinates are the same under any standard library; a change of them is a change
+  // of every roadmap and plan, and must be deliberate.
+  const auto w = testutil::MmPrmWorld::builtin("cast_arena");
+  planning::MmPrmParams p;
+  p.ground_nodes = 6;
+  p.air_nodes = 6;
+  p.seed = 7;
+  p.landmarks = 0;
+  const planning::Roadmap rm = planning::buildMmPrm(w->ctx, p);
+  std::vector<core::Vec3> ground, air;
+  for (const auto& n : rm.nodes)
+    (n.kind == planning::NodeKind::kGround ? ground : air).push_back(n.position);
+  ASSERT_GE(ground.size(), 3u);
+  ASSERT_GE(air.size(), 3u);
+  // Printed with %.17g (exact round trip) on the toolchain of the change (GCC 12, libstdc++).
+  const core::Vec3 expect_ground[3] = {{-3.4345544170402889, -0.55842479821845004, 0},
+                                       {-0.9002864348437436, -2.0503667288621821, 0},
+                                       {2.6570994510038695, -1.247200851390653, 0}};
+  const core::Vec3 expect_air[3] = {{-1.197377840268445, -2.9848127928694028, 0.90697954208909115},
+                                    {-4.2036544197545789, -4.1155998300248697, 1.309759795582629},
+                                    {-2.0646388742202708, -4.3445344323656849, 1.8059443996183155}};
+  for (int i = 0; i < 3; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(ground[i][k], expect_ground[i][k]) << "ground node " << i << " axis " << k;
+      EXPECT_EQ(air[i][k], expect_air[i][k]) << "air node " << i << " axis " << k;
+    }
+  }
+}
