@@ -1,73 +1,48 @@
-// `morphnav bench [NAME] [--json]`: benchmarks against peer libraries, printed as ratios.
+// `morphnav bench [NAME...] [--json]`: runs `morphnav-bench`, the benchmarks against peer
+// libraries, built beside this binary. A separate program so that `morphnav` itself links no
+// benchmark peer (OMPL, Boost Graph) and no test code.
 
-#include <iostream>
-#include <map>
+#include <unistd.h>
 
-#include "bench/bench_result.hpp"
-#include "bench/slam_bench.hpp"
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
 #include "cli_common.hpp"
 #include "commands.hpp"
 
 namespace morphnav::cli {
-namespace {
-
-struct BenchArgs {
-  std::string name;
-  bool json = false;
-};
-
-const std::map<std::string, std::vector<bench::BenchResult> (*)()>& suites() {
-  static const std::map<std::string, std::vector<bench::BenchResult> (*)()> s = {
-      {"ground", &bench::runGroundBench},
-      {"mmprm", &bench::runMmprmBench},
-      {"slam", &bench::runSlamBench},
-      {"stack", &bench::runStackBench},
-  };
-  return s;
-}
-
-int runBench(const BenchArgs& args) {
-  std::vector<std::string> names;
-  if (args.name.empty()) {
-    for (const auto& [n, fn] : suites())
-      names.push_back(n);
-  } else if (suites().count(args.name)) {
-    names.push_back(args.name);
-  } else {
-    std::string known;
-    for (const auto& [n, fn] : suites())
-      known += (known.empty() ? "" : ", ") + n;
-    throw InputError("unknown benchmark '" + args.name + "' (available: " + known + ")");
-  }
-  nlohmann::json results = nlohmann::json::array();
-  Table table({"benchmark", "ours ms", "peer ms", "ratio", "peer"});
-  for (const auto& n : names) {
-    if (!args.json) std::cerr << "running " << n << " ...\n";
-    for (const auto& r : suites().at(n)()) {
-      const auto j = r.toJson();
-      results.push_back(j);
-      table.row({r.name, fmt(r.ours_ms, 3), r.peer_ms ? fmt(*r.peer_ms, 3) : "-",
-                 j["ratio"].is_null() ? "-" : fmt(j["ratio"].get<double>(), 2) + "x",
-                 r.peer.empty() ? "-" : r.peer});
-    }
-  }
-  if (args.json) {
-    printJson({{"results", results}});
-  } else {
-    table.print(std::cout);
-    std::cout << "ratio = peer_ms / ours_ms (> 1: morphnav is faster)\n";
-  }
-  return kExitOk;
-}
-
-}  // namespace
 
 void registerBenchCommand(CLI::App& app, int& exit_code) {
-  auto args = std::make_shared<BenchArgs>();
-  auto* cmd = app.add_subcommand("bench", "Benchmarks against peer libraries, as ratios");
-  cmd->add_option("name", args->name, "benchmark suite (default: all)");
-  cmd->add_flag("--json", args->json, "print one JSON document on stdout");
-  cmd->callback([args, &exit_code] { exit_code = runGuarded([&] { return runBench(*args); }); });
+  auto names = std::make_shared<std::vector<std::string>>();
+  auto json = std::make_shared<bool>(false);
+  auto* cmd = app.add_subcommand("bench", "benchmarks against peer libraries, as ratios");
+  cmd->add_option("name", *names, "suites: ground, mmprm, slam, stack (default: all)");
+  cmd->add_flag("--json", *json, "print one JSON document on stdout");
+  cmd->callback([names, json, &exit_code] {
+    exit_code = runGuarded([&]() -> int {
+      std::error_code ec;
+      const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+      const auto tool = self.parent_path() / "morphnav-bench";
+      if (ec || !std::filesystem::exists(tool))
+        throw std::runtime_error(
+            "morphnav-bench is not built next to this binary (" + tool.string() +
+            "): it needs OMPL, Boost Graph and OpenCV contrib at configure time "
+            "(scripts/bootstrap.sh installs them), then: cmake --build build/release --target "
+            "morphnav_bench");
+      std::vector<std::string> args = {tool.string()};
+      args.insert(args.end(), names->begin(), names->end());
+      if (*json) args.emplace_back("--json");
+      std::vector<char*> argv;
+      for (auto& a : args)
+        argv.push_back(a.data());
+      argv.push_back(nullptr);
+      std::fflush(nullptr);
+      ::execv(tool.c_str(), argv.data());
+      throw std::runtime_error("cannot run " + tool.string() + ": " + std::strerror(errno));
+    });
+  });
 }
 
 }  // namespace morphnav::cli

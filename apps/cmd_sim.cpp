@@ -85,7 +85,8 @@ void registerSimCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("scenario", args->scenario, "builtin name or scenario file")->required();
   cmd->add_option("--policy", args->policy, "ground-first | energy-optimal")->capture_default_str();
   cmd->add_option("--seed", args->seed, "simulation seed")->capture_default_str();
-  cmd->add_option("--out", args->out, "run directory (summary.json, trajectory.csv, slam.csv, log.mcap, report.html)");
+  cmd->add_option("--out", args->out,
+                  "run directory (summary.json, trajectory.csv, slam.csv, log.mcap, report.html)");
   cmd->add_option("--faults", args->faults,
                   "e.g. fc_mute@air+5,mcu_cut@20,loc_drop@10,battery=0.19,jam_joint=0");
   cmd->add_option("--perception", args->perception,
