@@ -20,9 +20,12 @@ morphnav_target_options(morphnav)
 find_package(ompl QUIET)
 find_package(Boost QUIET COMPONENTS graph)
 find_package(OpenCV 4 QUIET COMPONENTS rgbd)
-if(ompl_FOUND AND Boost_GRAPH_FOUND AND OpenCV_FOUND)
+if(MORPHNAV_BUILD_BENCH AND ompl_FOUND AND Boost_GRAPH_FOUND AND OpenCV_FOUND)
   add_executable(morphnav_bench bench/bench_main.cpp bench/bench_result.cpp bench/ground_bench.cpp
-    bench/mmprm_bench.cpp bench/slam_bench.cpp bench/stack_bench.cpp)
+    bench/mmprm_bench.cpp bench/slam_bench.cpp bench/stack_bench.cpp bench/gbench_suites.cpp)
+  # The Google Benchmark suites of bench/ (object libraries; defined after this folder).
+  target_link_libraries(morphnav_bench PRIVATE bench_mapping_suite bench_sim_suite
+                                               bench_mavlink_codec_suite bench_mcu_codec_suite)
   set_target_properties(morphnav_bench PROPERTIES OUTPUT_NAME morphnav-bench)
   # The suites reuse the test references (random costmaps, the Boost Graph reference grid
   # search, the MM-PRM oracle cases): here, and only here.
@@ -36,7 +39,7 @@ if(ompl_FOUND AND Boost_GRAPH_FOUND AND OpenCV_FOUND)
   # `morphnav bench` finds it beside itself: building morphnav builds it too.
   add_dependencies(morphnav morphnav_bench)
 else()
-  message(WARNING "morphnav: OMPL, Boost Graph or OpenCV contrib (rgbd) not found: morphnav-bench, "
+  message(WARNING "morphnav: benchmarks off, or OMPL, Boost Graph or OpenCV contrib (rgbd) not found: morphnav-bench, "
                   "the benchmarks against those peers, is not built (`morphnav bench` says so). "
                   "scripts/bootstrap.sh installs them.")
 endif()

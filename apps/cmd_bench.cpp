@@ -18,7 +18,8 @@ void registerBenchCommand(CLI::App& app, int& exit_code) {
   auto names = std::make_shared<std::vector<std::string>>();
   auto json = std::make_shared<bool>(false);
   auto* cmd = app.add_subcommand("bench", "benchmarks against peer libraries, as ratios");
-  cmd->add_option("name", *names, "suites: ground, mmprm, slam, stack (default: all)");
+  cmd->add_option("name", *names,
+                  "suites: mapping, ground, mmprm, sim, mavlink, mcu, slam, stack (default: all)");
   cmd->add_flag("--json", *json, "print one JSON document on stdout");
   cmd->callback([names, json, &exit_code] {
     exit_code = runGuarded([&]() -> int {

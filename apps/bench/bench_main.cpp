@@ -3,6 +3,7 @@
 // binary links neither the peers nor the test references the suites reuse; `morphnav bench`
 // runs it.
 
+#include <cstdio>
 #include <iostream>
 #include <map>
 
@@ -18,12 +19,19 @@ using namespace morphnav;
 
 const std::map<std::string, std::vector<bench::BenchResult> (*)()>& suites() {
   static const std::map<std::string, std::vector<bench::BenchResult> (*)()> s = {
-      {"ground", &bench::runGroundBench},
-      {"mmprm", &bench::runMmprmBench},
-      {"slam", &bench::runSlamBench},
-      {"stack", &bench::runStackBench},
+      {"mapping", &bench::runMappingBench}, {"ground", &bench::runGroundBench},
+      {"mmprm", &bench::runMmprmBench},     {"sim", &bench::runSimBench},
+      {"mavlink", &bench::runMavlinkBench}, {"mcu", &bench::runMcuBench},
+      {"slam", &bench::runSlamBench},       {"stack", &bench::runStackBench},
   };
   return s;
+}
+
+/// Milliseconds with three significant digits: the suites span nanoseconds to seconds.
+std::string ms(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
 }
 
 int runBench(std::vector<std::string> names, bool json) {
@@ -45,7 +53,7 @@ int runBench(std::vector<std::string> names, bool json) {
     for (const auto& r : suites().at(n)()) {
       const auto j = r.toJson();
       results.push_back(j);
-      table.row({r.name, cli::fmt(r.ours_ms, 3), r.peer_ms ? cli::fmt(*r.peer_ms, 3) : "-",
+      table.row({r.name, ms(r.ours_ms), r.peer_ms ? ms(*r.peer_ms) : "-",
                  j["ratio"].is_null() ? "-" : cli::fmt(j["ratio"].get<double>(), 2) + "x",
                  r.peer.empty() ? "-" : r.peer});
     }
@@ -65,7 +73,8 @@ int main(int argc, char** argv) {
   CLI::App app{"morphnav-bench: benchmarks against peer libraries, as ratios"};
   std::vector<std::string> names;
   bool json = false;
-  app.add_option("name", names, "suites: ground, mmprm, slam, stack (default: all)");
+  app.add_option("name", names,
+                 "suites: mapping, ground, mmprm, sim, mavlink, mcu, slam, stack (default: all)");
   app.add_flag("--json", json, "print one JSON document on stdout");
   try {
     app.parse(argc, argv);

@@ -34,5 +34,10 @@ std::vector<BenchResult> runGroundBench();
 std::vector<BenchResult> runMmprmBench();
 /// The full stack's onboard CPU per camera frame on the demo mission (stack_bench.cpp).
 std::vector<BenchResult> runStackBench();
+/// The Google Benchmark suites of bench/ (gbench_suites.cpp); no peer except where noted.
+std::vector<BenchResult> runMappingBench();  ///< peer: dynamicEDT3D
+std::vector<BenchResult> runSimBench();
+std::vector<BenchResult> runMavlinkBench();
+std::vector<BenchResult> runMcuBench();
 
 }  // namespace morphnav::bench

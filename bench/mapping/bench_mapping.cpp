@@ -206,5 +206,3 @@ void BM_WorldRaycast(benchmark::State& state) {
 BENCHMARK(BM_WorldRaycast);
 
 }  // namespace
-
-BENCHMARK_MAIN();

@@ -1,7 +1,7 @@
 // Simulator throughput: steps per second without sensors (real-time factor of the cast_arena
 // mission) and RGB-D frames per second at 320x240 and 640x480.
 //
-//   build/sim/bench/sim/bench_sim
+//   build/release/bench/sim/bench_sim, or `morphnav bench sim`
 
 #include <benchmark/benchmark.h>
 
@@ -77,5 +77,3 @@ BENCHMARK(BM_RgbdFrame)
     ->UseRealTime();
 
 }  // namespace
-
-BENCHMARK_MAIN();

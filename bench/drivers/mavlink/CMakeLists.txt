@@ -1,5 +1,5 @@
-# MAVLink codec throughput (Google Benchmark; build Release):
-#   build/mavlink-release/bench/drivers/mavlink/bench_mavlink_codec
-add_executable(bench_mavlink_codec bench_mavlink_codec.cpp)
-target_link_libraries(bench_mavlink_codec PRIVATE morphnav::mavlink benchmark::benchmark)
-morphnav_target_options(bench_mavlink_codec)
+# MAVLink codec throughput (Google Benchmark; Release):
+#   build/release/bench/drivers/mavlink/bench_mavlink_codec, or `morphnav bench mavlink`
+morphnav_add_gbench(bench_mavlink_codec
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench_mavlink_codec.cpp
+  DEPS morphnav::mavlink)

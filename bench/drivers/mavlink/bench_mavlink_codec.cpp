@@ -140,5 +140,3 @@ void BM_EncodeOdometrySigned(benchmark::State& state) {
 BENCHMARK(BM_EncodeOdometrySigned);
 
 }  // namespace
-
-BENCHMARK_MAIN();

@@ -1,4 +1,5 @@
-# MCU link codec throughput (Google Benchmark): build/mcu/bench/drivers/mcu/bench_mcu_codec
-add_executable(bench_mcu_codec bench_mcu_codec.cpp)
-target_link_libraries(bench_mcu_codec PRIVATE morphnav::mcu_firmware benchmark::benchmark)
-morphnav_target_options(bench_mcu_codec)
+# MCU link codec throughput (Google Benchmark):
+#   build/release/bench/drivers/mcu/bench_mcu_codec, or `morphnav bench mcu`
+morphnav_add_gbench(bench_mcu_codec
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench_mcu_codec.cpp
+  DEPS morphnav::mcu_firmware)

@@ -88,5 +88,3 @@ void BM_CobsEncode(benchmark::State& state) {
 BENCHMARK(BM_CobsEncode)->Arg(64)->Arg(4096);
 
 }  // namespace
-
-BENCHMARK_MAIN();
