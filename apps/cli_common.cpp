@@ -108,6 +108,18 @@ world::Scenario loadScenarioArg(const std::string& name_or_path) {
   }
 }
 
+CLI::Validator decimalUnsigned() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        const bool digits =
+            !s.empty() && s.size() <= 20 && s.find_first_not_of("0123456789") == std::string::npos;
+        if (!digits || (s.size() == 20 && s > "18446744073709551615"))
+          return "expected a decimal number 0..18446744073709551615, got '" + s + "'";
+        return {};
+      },
+      "DECIMAL");
+}
+
 std::string fmt(double v, int digits) {
   std::ostringstream os;
   os << std::fixed << std::setprecision(digits) << v;

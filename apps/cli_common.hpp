@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "world/scenario.hpp"
@@ -50,6 +51,10 @@ std::vector<double> parseNumbers(const std::string& text, std::size_t n, const s
 /// Loads a scenario given as a builtin name or a path; every input problem becomes a
 /// core::ConfigError or InputError (exit code 2).
 world::Scenario loadScenarioArg(const std::string& name_or_path);
+
+/// A CLI11 check for seeds and counts: decimal digits only, as the YAML files read them (no sign,
+/// no hexadecimal, no exponent), within 64 bits.
+CLI::Validator decimalUnsigned();
 
 /// Fixed-point formatting helper ("%.{digits}f").
 std::string fmt(double v, int digits = 2);

@@ -218,7 +218,7 @@ void registerPlanCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--air-nodes", args->air_nodes, "N_f air nodes")->check(CLI::Range(0, 1000000));
   cmd->add_option("--radius", args->radius, "connection radius R, m")
       ->check(CLI::Range(0.05, 100.0));
-  cmd->add_option("--seed", args->seed, "sampling seed");
+  cmd->add_option("--seed", args->seed, "sampling seed")->check(decimalUnsigned());
   cmd->add_option("--roadmap-in", args->roadmap_in, "load a saved roadmap instead of building");
   cmd->add_option("--roadmap-out", args->roadmap_out, "save the roadmap to this file");
   cmd->add_flag("--lazy", args->lazy,

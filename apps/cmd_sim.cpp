@@ -84,7 +84,9 @@ void registerSimCommand(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("sim", "run one simulated mission (real MAVLink + MCU drivers)");
   cmd->add_option("scenario", args->scenario, "builtin name or scenario file")->required();
   cmd->add_option("--policy", args->policy, "ground-first | energy-optimal")->capture_default_str();
-  cmd->add_option("--seed", args->seed, "simulation seed")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "simulation seed")
+      ->capture_default_str()
+      ->check(decimalUnsigned());
   cmd->add_option("--out", args->out,
                   "run directory (summary.json, trajectory.csv, slam.csv, log.mcap, report.html)");
   cmd->add_option("--faults", args->faults,
@@ -133,7 +135,14 @@ void registerSimCommand(CLI::App& app, int& exit_code) {
       } catch (const std::invalid_argument& e) {
         throw InputError(std::string("--faults: ") + e.what());
       }
-      stack::MissionWorld world(loadScenarioArg(args->scenario));
+      // The scenario's recorded map data (point cloud, .bt) is input too: exit 2, as in `map`.
+      auto world = [&] {
+        try {
+          return stack::MissionWorld(loadScenarioArg(args->scenario));
+        } catch (const mapping::MapInputError& e) {
+          throw InputError(e.what());
+        }
+      }();
       if (!args->out.empty()) {
         // Checked before the mission: the log is written while it runs.
         try {

@@ -18,7 +18,9 @@ void registerSlamExportCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--rate", opt->rate_hz, "camera rate, Hz (default: the profile's, 15)");
   cmd->add_option("--width", opt->width, "image width (default: the profile's, 640)");
   cmd->add_option("--height", opt->height, "image height (default: the profile's, 480)");
-  cmd->add_option("--seed", opt->seed, "simulation seed")->capture_default_str();
+  cmd->add_option("--seed", opt->seed, "simulation seed")
+      ->capture_default_str()
+      ->check(decimalUnsigned());
   cmd->add_option("--blank-frames", opt->blank,
                   "A:B: frames A..B-1 get a uniform grey image (depth kept), a textureless view");
   cmd->add_flag("--json", opt->json, "one JSON document on stdout");

@@ -37,6 +37,26 @@ int runMain(int argc, char** argv) {
       throw CLI::ValidationError("--log-level", "unknown level '" + log_level + "'");
     }
   });
+  // Name an unknown subcommand (CLI11 would only say that one is required).
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--log-level") {
+      ++i;
+      continue;
+    }
+    if (a.empty() || a[0] == '-') continue;
+    bool known = false;
+    std::string names;
+    for (const auto* c : app.get_subcommands({})) {
+      known = known || c->get_name() == a;
+      names += (names.empty() ? "" : ", ") + c->get_name();
+    }
+    if (!known) {
+      std::cerr << "error: unknown subcommand '" << a << "' (subcommands: " << names << ")\n";
+      return cli::kExitBadInput;
+    }
+    break;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

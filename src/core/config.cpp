@@ -1,6 +1,8 @@
 #include "core/config.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -80,6 +82,21 @@ ConfigNode ConfigNode::loadString(std::string_view text, std::string source_name
 }
 
 ConfigNode ConfigNode::loadFile(const std::filesystem::path& path) {
+  // By type before opening: a FIFO or a device would block or read forever, a directory
+  // would read as an empty document.
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st)) throw ConfigError(path.string(), "", 0, "no such file");
+  if (std::filesystem::is_directory(st))
+    throw ConfigError(path.string(), "", 0, "is a directory, not a YAML file");
+  if (!std::filesystem::is_regular_file(st))
+    throw ConfigError(path.string(), "", 0, "not a regular file (a FIFO, device or socket)");
+  constexpr std::uintmax_t kMaxBytes = 16u << 20;  // scenarios and profiles are a few kB
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxBytes)
+    throw ConfigError(path.string(), "", 0,
+                      "is " + std::to_string(size) + " bytes; YAML config files are limited to " +
+                          std::to_string(kMaxBytes) + " bytes");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path.string(), "", 0, "cannot open file");
   std::ostringstream ss;

@@ -2,6 +2,7 @@
 
 #include <poll.h>
 
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -483,7 +484,7 @@ FaultSpec parseFaultSpec(const std::string& text) {
       const double v = num(item.substr(eq + 1));
       if (key == "battery" && v <= 1.0)
         f.battery_soc = v;
-      else if (key == "jam_joint" && v < robot::kJointCount)
+      else if (key == "jam_joint" && v < robot::kJointCount && v == std::floor(v))
         f.jam_joint = static_cast<int>(v);
       else
         throw std::invalid_argument("unknown or out-of-range fault '" + item + "'");

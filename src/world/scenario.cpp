@@ -1,6 +1,7 @@
 #include "world/scenario.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 
@@ -152,6 +153,16 @@ Scenario loadScenario(const ConfigNode& root, const std::filesystem::path& base_
     Waypoint w;
     w.name = g.string("name", "wp" + std::to_string(i + 1));
     w.position = readPosition(g, sc.world);
+    // A goal the robot cannot reach is refused here, not "reached" by a plan that ignores it.
+    const double above = w.position.z() - sc.world.groundHeight();
+    if (above > sc.robot.air.max_altitude) {
+      char why[160];
+      std::snprintf(why, sizeof why,
+                    "is %.2f m above the ground, over the robot's maximum altitude of %.2f m "
+                    "(air.max_altitude)",
+                    above, sc.robot.air.max_altitude);
+      g.fail("position_m", why);
+    }
     g.finish();
     sc.goals.push_back(w);
   }
@@ -184,7 +195,10 @@ Scenario loadBuiltinScenario(std::string_view name) {
 
 Scenario loadScenarioByNameOrPath(const std::string& name_or_path) {
   for (const auto& n : builtinScenarioNames()) {
-    if (n == name_or_path && !std::filesystem::exists(name_or_path)) return loadBuiltinScenario(n);
+    // A builtin name means the builtin unless a scenario *file* of that name is here (a folder
+    // called cast_arena does not hide it).
+    if (n == name_or_path && !std::filesystem::is_regular_file(name_or_path))
+      return loadBuiltinScenario(n);
   }
   const std::filesystem::path path(name_or_path);
   if (!std::filesystem::exists(path)) {

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <numbers>
 
@@ -91,7 +94,36 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"unknown_type.yaml", "world.obstacles[0].type", 6},
                       BadCase{"inverted_bounds.yaml", "world.bounds_m", 4},
                       BadCase{"zero_resolution.yaml", "mapping.resolution_m", 9},
-                      BadCase{"malformed_yaml.yaml", "", 6}));
+                      BadCase{"malformed_yaml.yaml", "", 6},
+                      BadCase{"goal_above_max_altitude.yaml", "goals[1].position_m", 9}));
+
+TEST(Scenario, NonRegularFilesAreRefusedByType) {
+  // A directory would read as an empty document, a FIFO would block: both refused by type.
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("morphnav_dir_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  try {
+    loadScenario(dir);
+    FAIL() << "no error for a directory";
+  } catch (const core::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  }
+  const auto fifo = dir / "fifo.yaml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  try {
+    loadScenario(fifo);  // must not block
+    FAIL() << "no error for a FIFO";
+  } catch (const core::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+  }
+  // A folder named like a builtin does not hide the builtin.
+  const auto cwd = std::filesystem::current_path();
+  std::filesystem::create_directories(dir / "cast_arena");
+  std::filesystem::current_path(dir);
+  EXPECT_EQ(loadScenarioByNameOrPath("cast_arena").name, "cast_arena");
+  std::filesystem::current_path(cwd);
+  std::filesystem::remove_all(dir);
+}
 
 TEST(Scenario, MissingFileIsAConfigError) {
   EXPECT_THROW(loadScenario(kSource / "tests/data/bad_scenarios/does_not_exist.yaml"),
