@@ -1,6 +1,9 @@
 #include "mapping/occupancy_map.hpp"
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
+#include <sstream>
 #include <stdexcept>
 
 #include <octomap/OcTree.h>
@@ -163,11 +166,88 @@ void OccupancyMap::saveBt(const std::filesystem::path& path) const {
   }
 }
 
-OccupancyMap OccupancyMap::loadBt(const std::filesystem::path& path) {
-  OccupancyMap map;
-  if (!std::filesystem::is_regular_file(path) || !map.tree_->readBinary(path.string())) {
-    throw std::runtime_error(path.string() + ": not a readable OctoMap .bt file");
+std::string checkBtTree(std::string_view data) {
+  // OctoMap's binary node: two bytes, 2 bits per child (1,0 free leaf; 0,1 occupied leaf; 1,1
+  // inner node, whose own node follows depth first). Its reader recurses once per inner node,
+  // so garbage that keeps saying "inner" overflows the stack; walked here with an explicit
+  // stack first. A tree of 16-bit keys has at most 16 levels.
+  constexpr std::size_t kMaxDepth = 16;
+  const auto inner = [&](std::size_t at) {
+    int n = 0;
+    for (int b = 0; b < 2; ++b) {
+      const auto byte = static_cast<unsigned char>(data[at + b]);
+      for (int i = 0; i < 4; ++i)
+        n += ((byte >> (2 * i)) & 3u) == 3u;
+    }
+    return n;
+  };
+  if (data.size() < 2) return "no tree data after the header";
+  std::vector<int> pending = {inner(0)};
+  std::size_t pos = 2;
+  while (!pending.empty()) {
+    if (pending.back() == 0) {
+      pending.pop_back();
+      continue;
+    }
+    --pending.back();
+    if (pending.size() >= kMaxDepth)
+      return "the tree is deeper than " + std::to_string(kMaxDepth) + " levels at byte " +
+             std::to_string(pos) + " of the data (corrupt)";
+    if (data.size() - pos < 2)
+      return "the tree data ends early (" + std::to_string(data.size()) + " bytes): truncated";
+    pending.push_back(inner(pos));
+    pos += 2;
   }
+  if (pos != data.size())
+    return std::to_string(data.size() - pos) + " bytes after the end of the tree";
+  return {};
+}
+
+OccupancyMap OccupancyMap::loadBt(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw std::runtime_error(name + ": not a regular file");
+  constexpr std::uintmax_t kMaxBytes = 1ull << 30;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec || size > kMaxBytes)
+    throw std::runtime_error(name + ": over the 1 GiB limit for .bt files");
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // The header as OctoMap writes it: the magic line, then id / size / res lines, then "data".
+  std::istringstream head(bytes);
+  std::string line;
+  if (!std::getline(head, line) || line.rfind("# Octomap OcTree binary file", 0) != 0)
+    throw std::runtime_error(name + ": not an OctoMap .bt file (no binary header)");
+  bool data = false;
+  double res = 0.0;
+  std::string id;
+  while (!data && std::getline(head, line)) {
+    std::istringstream kv(line);
+    std::string key;
+    kv >> key;
+    if (key.empty() || key[0] == '#') continue;
+    if (key == "id")
+      kv >> id;
+    else if (key == "res")
+      kv >> res;
+    else if (key == "data")
+      data = true;
+    else if (key != "size")
+      throw std::runtime_error(name + ": unknown .bt header line '" + line + "'");
+  }
+  if (!data) throw std::runtime_error(name + ": .bt header without a 'data' line");
+  if (id != "OcTree") throw std::runtime_error(name + ": a .bt of '" + id + "', not an OcTree");
+  if (!(res >= 0.001 && res <= 10.0))
+    throw std::runtime_error(name + ": .bt resolution " + std::to_string(res) +
+                             " m is not in [0.001, 10]");
+  const auto data_at = static_cast<std::size_t>(head.tellg());
+  if (const std::string why = checkBtTree(std::string_view(bytes).substr(data_at)); !why.empty())
+    throw std::runtime_error(name + ": " + why);
+  OccupancyMap map;
+  std::istringstream s(bytes);
+  if (!map.tree_->readBinary(s))
+    throw std::runtime_error(name + ": not a readable OctoMap .bt file");
   return map;
 }
 

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/geometry.hpp"
@@ -46,6 +48,10 @@ struct MapStats {
   std::size_t leaf_nodes = 0;
   std::size_t memory_bytes = 0;
 };
+
+/// Checks the node data of an OctoMap .bt file (after its header) without recursion: "" when
+/// it is one well-formed tree of at most 16 levels, else what is wrong.
+std::string checkBtTree(std::string_view data);
 
 class OccupancyMap {
  public:

@@ -102,6 +102,7 @@ Scenario loadScenario(const ConfigNode& root, const std::filesystem::path& base_
 
   const ConfigNode wn = root.child("world");
   const ConfigNode bn = wn.child("bounds_m");
+  const int bounds_line = bn.line();
   core::Aabb bounds{vec3(bn.numbers("min", 3)), vec3(bn.numbers("max", 3))};
   bn.finish();
   if (!((bounds.max.array() > bounds.min.array()).all())) {
@@ -167,6 +168,19 @@ Scenario loadScenario(const ConfigNode& root, const std::filesystem::path& base_
     sc.goals.push_back(w);
   }
   if (auto m = root.optionalChild("mapping")) sc.mapping = readMapSettings(*m);
+  // OctoMap addresses voxels with 16-bit keys centred on the origin: at resolution r it holds
+  // |x|, |y|, |z| < 32768 r (1638.4 m at 5 cm). Beyond, obstacles would be dropped without a
+  // word (or the costmap projection would crash): refused here, naming the figures.
+  const double reach = 32767.0 * sc.mapping.resolution;
+  if ((bounds.min.array().abs() > reach).any() || (bounds.max.array().abs() > reach).any()) {
+    char why[240];
+    std::snprintf(why, sizeof why,
+                  "reaches beyond OctoMap's coordinate range of +-%.1f m at mapping.resolution_m "
+                  "%.3f m (16-bit voxel keys): move the world nearer the origin (a local frame) "
+                  "or coarsen the resolution",
+                  reach, sc.mapping.resolution);
+    throw core::ConfigError(root.file(), "world.bounds_m", bounds_line, why);
+  }
   root.finish();
   return sc;
 }

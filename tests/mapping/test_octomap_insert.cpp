@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
+
 #include <cmath>
 #include <filesystem>
 
@@ -71,6 +74,39 @@ TEST(OctomapInsert, BtRoundTrip) {
   EXPECT_DOUBLE_EQ(back.resolution(), 0.05);
   std::filesystem::remove(path);
   EXPECT_THROW(OccupancyMap::loadBt(path), std::runtime_error);
+}
+
+TEST(OctomapInsert, DeepGarbageAfterAValidHeaderIsRefusedNotRecursedInto) {
+  // Every child of every node says "inner node" (bits 11): OctoMap's own reader recurses once
+  // per node and overflowed the stack (SIGSEGV) on such a file.
+  const std::string header = "# Octomap OcTree binary file\nid OcTree\nsize 1\nres 0.05\ndata\n";
+  const auto path = std::filesystem::temp_directory_path() / "morphnav_deep_garbage.bt";
+  {
+    std::ofstream f(path, std::ios::binary);
+    f << header << std::string(2'000'000, '\xFF');
+  }
+  try {
+    (void)OccupancyMap::loadBt(path);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("deeper than 16 levels"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(OctomapInsert, BtTreeCheckAgreesWithOctomapsWriter) {
+  // A real tree written by OctoMap passes, byte for byte; cut short or extended, it does not.
+  const core::Aabb area{{0, 0, 0}, {2, 2, 2}};
+  const world::World w(area, 0.0, {world::Solid::box({1, 1, 0.5}, {0.5, 0.5, 1.0})});
+  OccupancyMap map(0.05);
+  map.fillFromWorld(w, true);
+  std::ostringstream out;
+  ASSERT_TRUE(static_cast<bool>(map.tree().writeBinaryData(out)));
+  const std::string data = out.str();
+  EXPECT_EQ(checkBtTree(data), "");
+  EXPECT_NE(checkBtTree(data.substr(0, data.size() - 2)).find("truncated"), std::string::npos);
+  EXPECT_NE(checkBtTree(data + "xx").find("after the end"), std::string::npos);
+  EXPECT_NE(checkBtTree("").find("no tree data"), std::string::npos);
 }
 
 }  // namespace

@@ -95,7 +95,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"inverted_bounds.yaml", "world.bounds_m", 4},
                       BadCase{"zero_resolution.yaml", "mapping.resolution_m", 9},
                       BadCase{"malformed_yaml.yaml", "", 6},
-                      BadCase{"goal_above_max_altitude.yaml", "goals[1].position_m", 9}));
+                      BadCase{"goal_above_max_altitude.yaml", "goals[1].position_m", 9},
+                      BadCase{"beyond_octomap_range.yaml", "world.bounds_m", 5}));
 
 TEST(Scenario, NonRegularFilesAreRefusedByType) {
   // A directory would read as an empty document, a FIFO would block: both refused by type.
