@@ -86,7 +86,8 @@ ConfigNode ConfigNode::loadFile(const std::filesystem::path& path) {
   // would read as an empty document.
   std::error_code ec;
   const auto st = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(st)) throw ConfigError(path.string(), "", 0, "no such file");
+  if (ec || !std::filesystem::exists(st))
+    throw ConfigError(path.string(), "", 0, "cannot open file: no such file");
   if (std::filesystem::is_directory(st))
     throw ConfigError(path.string(), "", 0, "is a directory, not a YAML file");
   if (!std::filesystem::is_regular_file(st))
