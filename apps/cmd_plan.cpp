@@ -2,6 +2,8 @@
 // plan on the MM-PRM, with the ground-only plan and the paper's experiment policy for comparison.
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "cli_common.hpp"
@@ -121,6 +123,17 @@ int runPlan(const PlanArgs& args) {
     params.lazy_edges = true;
     params.landmarks = 0;
   }
+  if (!args.roadmap_out.empty()) {
+    // Checked before the roadmap is built (it can take minutes), not after.
+    const std::filesystem::path out(args.roadmap_out);
+    std::error_code ec;
+    if (std::filesystem::is_directory(out, ec))
+      throw InputError("--roadmap-out: " + out.string() + " is a directory");
+    const bool existed = std::filesystem::exists(out, ec);
+    if (!std::ofstream(out, std::ios::app))
+      throw InputError("--roadmap-out: cannot write " + out.string());
+    if (!existed) std::filesystem::remove(out, ec);
+  }
   planning::MultiModalPlanner mm(sc, maps, params);
   double build_ms = 0.0;
   if (!args.roadmap_in.empty()) {
@@ -130,7 +143,11 @@ int runPlan(const PlanArgs& args) {
       throw InputError(e.what());
     }
   } else {
-    build_ms = mm.build();
+    try {
+      build_ms = mm.build();
+    } catch (const planning::RoadmapBudgetError& e) {
+      throw InputError(e.what());
+    }
   }
   if (!args.roadmap_out.empty()) mm.save(args.roadmap_out);
   planning::MultiModalQuery q;

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <exception>
 #include <random>
 #include <thread>
 
@@ -423,12 +425,23 @@ void connectNodes(const MmPrmContext& ctx, Roadmap& roadmap, std::size_t first_n
       }
     }
   };
+  // A worker's exception (bad_alloc) is carried to the caller, not std::terminate.
+  std::vector<std::exception_ptr> failed(static_cast<std::size_t>(threads));
+  const auto guarded = [&](int t) {
+    try {
+      work(t);
+    } catch (...) {
+      failed[static_cast<std::size_t>(t)] = std::current_exception();
+    }
+  };
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t)
-    pool.emplace_back(work, t);
-  work(0);
+    pool.emplace_back(guarded, t);
+  guarded(0);
   for (auto& th : pool)
     th.join();
+  for (const auto& e : failed)
+    if (e) std::rethrow_exception(e);
 
   // 2. Each mode's CSR straight from the pair lists (no sort): old edges first, then the new
   //    pairs in owner order, so the adjacency does not depend on the thread count. A pair's
@@ -604,7 +617,29 @@ void sortSpatially(const core::Aabb& bounds, std::vector<RoadmapNode>& nodes) {
 
 }  // namespace
 
+double roadmapEdgeBytesBound(std::size_t nodes, double radius, const core::Aabb& bounds) {
+  const double area = std::max(bounds.size().x(), radius) * std::max(bounds.size().y(), radius);
+  const double n = static_cast<double>(nodes);
+  const double neighbours = std::min(n, n * M_PI * radius * radius / area);
+  return 0.5 * n * neighbours * 64.0;
+}
+
 Roadmap buildMmPrm(const MmPrmContext& ctx, const MmPrmParams& params) {
+  // Before any allocation: the node counts and radius the caller asked for must fit.
+  const std::size_t asked = static_cast<std::size_t>(std::max(0, params.ground_nodes)) +
+                            static_cast<std::size_t>(std::max(0, params.air_nodes));
+  const double need = roadmapEdgeBytesBound(asked, params.radius, ctx.bounds);
+  if (need > static_cast<double>(params.memory_budget_bytes)) {
+    char why[320];
+    std::snprintf(
+        why, sizeof why,
+        "a roadmap of %zu nodes with radius %.2f m over %.0f x %.0f m needs up to %.1f GB "
+        "for its edges, over the budget of %.1f GB: lower the node counts "
+        "(--ground-nodes / --air-nodes) or the radius (--radius)",
+        asked, params.radius, ctx.bounds.size().x(), ctx.bounds.size().y(), need / 1e9,
+        static_cast<double>(params.memory_budget_bytes) / 1e9);
+    throw RoadmapBudgetError(why);
+  }
   Roadmap r;
   r.radius = params.radius;
   std::mt19937_64 rng(params.seed);

@@ -33,7 +33,21 @@ struct MmPrmParams {
   /// roadmap. A fresh roadmap's first query (build + search, 5k nodes) measured 2.2-4x faster
   /// than eager; a reused roadmap is better eager, with landmarks.
   bool lazy_edges = false;
+  /// Memory the edge lists may take (estimated before they are built: RoadmapBudgetError).
+  std::size_t memory_budget_bytes = std::size_t{4} << 30;
 };
+
+/// A roadmap that would not fit its memory budget; names the figures and what to change.
+class RoadmapBudgetError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Bytes the edge lists of `nodes` nodes with connection radius `radius` over `bounds` need at
+/// most, for uniform sampling: every node's neighbours counted in the x-y projection (which
+/// over-counts those spread in height), about 64 bytes per neighbour pair (the pair's costs,
+/// both directions in both modes' CSR, the lists' growth reserve).
+double roadmapEdgeBytesBound(std::size_t nodes, double radius, const core::Aabb& bounds);
 
 /// What the roadmap needs to know about the world and the robot.
 struct MmPrmContext {

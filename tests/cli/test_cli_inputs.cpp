@@ -61,3 +61,17 @@ TEST(CliInputs, AGoalAboveTheMaximumAltitudeIsRefused) {
       "plan " + (kSource / "tests/data/bad_scenarios/goal_above_max_altitude.yaml").string(),
       "maximum altitude");
 }
+
+TEST(CliInputs, ARoadmapOverTheMemoryBudgetIsRefusedBeforeItIsBuilt) {
+  // 100 000 nodes per mode on cast_arena asked for about 58 GB of edges (it ended in
+  // std::terminate from a worker's bad_alloc, or the kernel's OOM killer).
+  const auto t0 = std::chrono::steady_clock::now();
+  expectBadInput("plan cast_arena --ground-nodes 100000 --air-nodes 100000", "over the budget");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 30.0);
+}
+
+TEST(CliInputs, RoadmapOutIsCheckedBeforeTheBuild) {
+  expectBadInput("plan cast_arena --roadmap-out " + std::filesystem::temp_directory_path().string(),
+                 "is a directory");
+  expectBadInput("plan cast_arena --roadmap-out /proc/morphnav-nope/r.bin", "cannot write");
+}

@@ -749,3 +749,19 @@ TEST(MmPrm, ASeedGivesTheseNodesOnEveryToolchain) {
     }
   }
 }
+
+TEST(MmPrm, TheEdgeMemoryBoundCoversARealRoadmap) {
+  // The budget check's estimate is an upper bound: on cast_arena's default roadmap it is above
+  // 64 bytes per neighbour pair actually stored.
+  const auto w = testutil::MmPrmWorld::builtin("cast_arena");
+  planning::MmPrmParams p;
+  p.landmarks = 0;
+  const planning::Roadmap rm = planning::buildMmPrm(w->ctx, p);
+  const double pairs = 0.5 * static_cast<double>(rm.countEdges(true) + rm.countEdges(false));
+  const double bound = planning::roadmapEdgeBytesBound(
+      static_cast<std::size_t>(p.ground_nodes + p.air_nodes), p.radius, w->ctx.bounds);
+  EXPECT_GT(bound, 64.0 * pairs);
+  // ... and refuses what does not fit, before building.
+  p.memory_budget_bytes = static_cast<std::size_t>(bound / 2);
+  EXPECT_THROW(planning::buildMmPrm(w->ctx, p), planning::RoadmapBudgetError);
+}
