@@ -1,6 +1,7 @@
 #include "stack/run_report.hpp"
 
 #include "bridge/html_report.hpp"
+#include "stack/run_summary.hpp"
 
 namespace morphnav::stack {
 
@@ -14,12 +15,6 @@ json reportRunJson(const RunResult& r) {
                      {"position", {p.x(), p.y(), p.z()}},
                      {"reached", g.report.reached}});
   }
-  json timeline = json::array();
-  for (const auto& t : r.transitions)
-    timeline.push_back({{"t", t.time_s},
-                        {"from", std::string(mission::stateName(t.from))},
-                        {"to", std::string(mission::stateName(t.to))},
-                        {"reason", t.reason}});
   json run = {{"policy", r.policy},
               {"scenario", r.scenario},
               {"outcome", r.outcome},
@@ -30,14 +25,10 @@ json reportRunJson(const RunResult& r) {
               {"goals", goals},
               {"energy",
                {{"predicted",
-                 {{"ground", r.predicted_ground_j},
-                  {"air", r.predicted_air_j},
-                  {"transition", r.predicted_transition_j}}},
+                 modeEnergyJson(r.predicted_ground_j, r.predicted_air_j, r.predicted_transition_j)},
                 {"measured",
-                 {{"ground", r.measured_ground_j},
-                  {"air", r.measured_air_j},
-                  {"transition", r.measured_transition_j}}}}},
-              {"timeline", timeline}};
+                 modeEnergyJson(r.measured_ground_j, r.measured_air_j, r.measured_transition_j)}}},
+              {"timeline", transitionsJson(r.transitions)}};
   // What the recorder kept (world, trajectory, estimate, plans, roadmap, occupancy, tolerance).
   for (const char* k :
        {"world", "tolerance", "trajectory", "estimate", "plans", "roadmap", "occupancy"})

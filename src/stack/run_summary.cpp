@@ -8,6 +8,20 @@
 
 namespace morphnav::stack {
 
+nlohmann::json transitionsJson(const std::vector<Transition>& log) {
+  nlohmann::json trans = nlohmann::json::array();
+  for (const auto& t : log)
+    trans.push_back({{"t", t.time_s},
+                     {"from", std::string(stateName(t.from))},
+                     {"to", std::string(stateName(t.to))},
+                     {"reason", t.reason}});
+  return trans;
+}
+
+nlohmann::json modeEnergyJson(double ground, double air, double transition) {
+  return {{"ground", ground}, {"air", air}, {"transition", transition}};
+}
+
 nlohmann::json summaryJson(const RunResult& r) {
   nlohmann::json goals = nlohmann::json::array();
   for (const auto& g : r.goals) {
@@ -19,35 +33,26 @@ nlohmann::json summaryJson(const RunResult& r) {
                      {"distance_m",
                       {{"ground", g.report.distance_ground_m}, {"air", g.report.distance_air_m}}}});
   }
-  nlohmann::json trans = nlohmann::json::array();
-  for (const auto& t : r.transitions)
-    trans.push_back({{"t", t.time_s},
-                     {"from", std::string(stateName(t.from))},
-                     {"to", std::string(stateName(t.to))},
-                     {"reason", t.reason}});
+  const nlohmann::json trans = transitionsJson(r.transitions);
   const double pred = r.predictedTotal(), meas = r.measuredTotal();
-  nlohmann::json doc = {{"scenario", r.scenario},
-                        {"policy", r.policy},
-                        {"goals", goals},
-                        {"energy_j",
-                         {{"predicted", pred},
-                          {"measured", meas},
-                          {"error_pct", meas > 0 ? 100.0 * (pred - meas) / meas : 0.0},
-                          {"by_mode",
-                           {{"ground", r.measured_ground_j},
-                            {"air", r.measured_air_j},
-                            {"transition", r.measured_transition_j}}},
-                          {"predicted_by_mode",
-                           {{"ground", r.predicted_ground_j},
-                            {"air", r.predicted_air_j},
-                            {"transition", r.predicted_transition_j}}}}},
-                        {"collisions", r.collisions},
-                        {"morphs", r.morphs},
-                        {"transitions", trans},
-                        {"sim_failures", r.sim_failures},
-                        {"sim_time_s", r.sim_time_s},
-                        {"wall_time_s", r.wall_time_s},
-                        {"outcome", r.outcome}};
+  nlohmann::json doc = {
+      {"scenario", r.scenario},
+      {"policy", r.policy},
+      {"goals", goals},
+      {"energy_j",
+       {{"predicted", pred},
+        {"measured", meas},
+        {"error_pct", meas > 0 ? 100.0 * (pred - meas) / meas : 0.0},
+        {"by_mode", modeEnergyJson(r.measured_ground_j, r.measured_air_j, r.measured_transition_j)},
+        {"predicted_by_mode",
+         modeEnergyJson(r.predicted_ground_j, r.predicted_air_j, r.predicted_transition_j)}}},
+      {"collisions", r.collisions},
+      {"morphs", r.morphs},
+      {"transitions", trans},
+      {"sim_failures", r.sim_failures},
+      {"sim_time_s", r.sim_time_s},
+      {"wall_time_s", r.wall_time_s},
+      {"outcome", r.outcome}};
   doc["perception"] = r.slam ? "slam" : "truth";
   if (r.slam) {
     // The SLAM against ground truth over the mission (body position, map frame = start frame,

@@ -12,6 +12,10 @@
 namespace morphnav::stack {
 
 nlohmann::json summaryJson(const RunResult& r);
+/// [{t, from, to, reason}] of the executive's transitions (summary.json and report.html).
+nlohmann::json transitionsJson(const std::vector<Transition>& log);
+/// {ground, air, transition} energies, J.
+nlohmann::json modeEnergyJson(double ground, double air, double transition);
 /// Creates `dir` and checks that it can be written, before a run (its log.mcap is written while
 /// the run goes). Throws std::runtime_error naming the problem.
 void prepareRunDirectory(const std::filesystem::path& dir);
