@@ -27,8 +27,11 @@ class MultiModalPlanner {
   std::size_t repair(const core::Aabb& region);
   /// Validates a lazy roadmap's remaining edges first (the file holds validated edges only).
   void save(const std::filesystem::path& path) const;
-  /// Loads a roadmap saved for the same world; throws RoadmapFileError.
+  /// Loads a roadmap saved for the same world. Throws RoadmapFileError naming what differs when
+  /// the file's fingerprint is another world's, map resolution's, robot's or parameters'; a
+  /// file without one (versions 1, 2) has every edge validated again on these maps.
   void load(const std::filesystem::path& path);
+  const RoadmapFingerprint& fingerprint() const { return fingerprint_; }
 
   const Roadmap& roadmap() const { return roadmap_; }
   const RoadmapLandmarks& landmarks() const { return landmarks_; }
@@ -42,8 +45,9 @@ class MultiModalPlanner {
   AirMotionValidator air_;
   MmPrmContext ctx_;
   MmPrmParams params_;
-  mutable Roadmap roadmap_;     // mutable: a lazy roadmap's edge checks are filled in by plan()
-  RoadmapLandmarks landmarks_;  // derived from roadmap_: rebuilt whenever it changes
+  RoadmapFingerprint fingerprint_;  ///< of this scenario, maps, profile and params
+  mutable Roadmap roadmap_;         // mutable: a lazy roadmap's edge checks are filled in by plan()
+  RoadmapLandmarks landmarks_;      // derived from roadmap_: rebuilt whenever it changes
 };
 
 }  // namespace morphnav::planning

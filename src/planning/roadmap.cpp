@@ -9,7 +9,7 @@ namespace morphnav::planning {
 namespace {
 
 constexpr char kMagic[4] = {'M', 'N', 'R', 'M'};
-constexpr std::uint32_t kVersion = 2;
+constexpr std::uint32_t kVersion = 3;
 constexpr std::uint64_t kNodeRecordBytes = 30;  // 3 x f64, u8 kind, i32 surface, u8 flags
 
 template <typename T>
@@ -209,6 +209,23 @@ void Roadmap::setAdjacency(ModeAdjacency ground, ModeAdjacency air) {
   air_ = std::move(air);
 }
 
+std::string RoadmapFingerprint::differences(const RoadmapFingerprint& o) const {
+  std::string out;
+  const auto add = [&](bool differ, const char* what) {
+    if (differ) out += (out.empty() ? "" : ", ") + std::string(what);
+  };
+  add(world != o.world, "world");
+  add(map != o.map, "map resolution");
+  add(robot != o.robot, "robot profile");
+  add(params != o.params, "roadmap parameters");
+  return out;
+}
+
+void Roadmap::markAllUnchecked() {
+  for (ModeAdjacency* m : {&ground_, &air_})
+    m->unchecked.assign(m->edges.size(), 1);
+}
+
 void Roadmap::save(const std::filesystem::path& path) const {
   // Flags also mean edges may be marked invalid in place (kNoEdge), which load() rejects.
   if (hasLazyFlags()) {
@@ -224,6 +241,9 @@ void Roadmap::save(const std::filesystem::path& path) const {
     m.offsets.resize(nodes.size() + 1, m.offsets.back());
   out.write(kMagic, 4);
   put(out, kVersion);
+  for (const std::uint64_t h :
+       {fingerprint.world, fingerprint.map, fingerprint.robot, fingerprint.params})
+    put(out, h);
   put(out, radius);
   put(out, static_cast<std::uint64_t>(nodes.size()));
   put(out, static_cast<std::uint64_t>(modes[0].edges.size()));
@@ -260,10 +280,16 @@ Roadmap Roadmap::read(std::istream& in, std::uint64_t size, const std::string& n
     throw RoadmapFileError(name + ": not a morphnav roadmap (bad magic)");
   }
   const auto version = get<std::uint32_t>(in, name, "version");
-  if (version != 1 && version != kVersion) {
+  if (version < 1 || version > kVersion) {
     throw RoadmapFileError(name + ": unsupported roadmap version " + std::to_string(version));
   }
   Roadmap r;
+  if (version >= 3) {
+    r.fingerprint.world = get<std::uint64_t>(in, name, "fingerprint");
+    r.fingerprint.map = get<std::uint64_t>(in, name, "fingerprint");
+    r.fingerprint.robot = get<std::uint64_t>(in, name, "fingerprint");
+    r.fingerprint.params = get<std::uint64_t>(in, name, "fingerprint");
+  }
   r.radius = get<double>(in, name, "radius");
   const auto n_nodes = get<std::uint64_t>(in, name, "node count");
   // Version 1: one combined edge count; version 2: ground, then air.
@@ -277,8 +303,8 @@ Roadmap Roadmap::read(std::istream& in, std::uint64_t size, const std::string& n
     const std::uint64_t need =
         version == 1
             ? 4 + 4 + 8 + 16 + n_nodes * kNodeRecordBytes + (n_nodes + 1) * 4 + n_first * 12
-            : 4 + 4 + 8 + 24 + n_nodes * kNodeRecordBytes + 2 * (n_nodes + 1) * 4 +
-                  (n_first + n_second) * sizeof(ModeEdge);
+            : (version >= 3 ? 32 : 0) + 4 + 4 + 8 + 24 + n_nodes * kNodeRecordBytes +
+                  2 * (n_nodes + 1) * 4 + (n_first + n_second) * sizeof(ModeEdge);
     sane = need == size;
   }
   if (!sane) throw RoadmapFileError(name + ": corrupt header (counts do not match the file size)");

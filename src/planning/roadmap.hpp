@@ -41,10 +41,23 @@ class RoadmapFileError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// What a roadmap was built for, as hashes (FNV-1a 64) of each part: a roadmap loaded for
+/// another world would plan through its walls. 0 = not known (files before version 3).
+struct RoadmapFingerprint {
+  std::uint64_t world = 0;   ///< bounds, ground height, solids, recorded map files
+  std::uint64_t map = 0;     ///< occupancy, costmap and distance-field resolutions
+  std::uint64_t robot = 0;   ///< footprints, UAS radius, energy model figures, altitudes
+  std::uint64_t params = 0;  ///< node counts, radius, seed, air heights
+  bool known() const { return world || map || robot || params; }
+  /// The parts that differ, as words ("world", "map resolution", ...), comma-separated.
+  std::string differences(const RoadmapFingerprint& other) const;
+};
+
 class Roadmap {
  public:
   std::vector<RoadmapNode> nodes;
   double radius = 0.0;  ///< connection radius R the roadmap was built with
+  RoadmapFingerprint fingerprint;
 
   /// One mode's graph as CSR: the edges out of node i are edges[offsets[i] .. offsets[i+1]),
   /// each with that mode's directed cost. Only valid edges are stored, so a search in one mode
@@ -84,6 +97,9 @@ class Roadmap {
   /// Removes the edges setChecked() found invalid from the CSR arrays (keeping the order of
   /// the rest), and the unchecked flags once none is set.
   void dropInvalidEdges();
+  /// Marks every edge of both modes as not validated (a roadmap of unknown origin, to be
+  /// checked again with validateAllEdges()).
+  void markAllUnchecked();
 
   /// The graph of one mode (the storage itself: no copy).
   const ModeAdjacency& adjacency(bool air) const { return air ? air_ : ground_; }
@@ -99,8 +115,9 @@ class Roadmap {
   /// std::invalid_argument otherwise.
   void setAdjacency(ModeAdjacency ground, ModeAdjacency air);
 
-  /// Binary file (magic "MNRM", little-endian). Version 2 stores the two modes' CSR arrays;
-  /// version-1 files (one combined edge list) are still read. load() validates every field and
+  /// Binary file (magic "MNRM", little-endian). Version 3 stores the fingerprint, then the two
+  /// modes' CSR arrays as version 2 did; version-1 files (one combined edge list) and version-2
+  /// files (no fingerprint) are still read. load() validates every field and
   /// throws RoadmapFileError for truncated, corrupt or foreign files. save() refuses (throws
   /// std::logic_error) a roadmap with lazy flags: validateAllEdges() first.
   void save(const std::filesystem::path& path) const;

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "mmprm_fixture.hpp"
+#include "planning/multimodal_planner.hpp"
 
 using namespace morphnav;
 using planning::GoalMode;
@@ -505,9 +506,14 @@ TEST(Roadmap, Version1And2FilesOfOneGraphLoadAlike) {
   }
 }
 
-// Our writer produces exactly the hand-made bytes, from either file's roadmap.
-TEST(Roadmap, WriterReproducesTheHandWrittenVersion2File) {
-  const std::string expected = fileBytes(roadmapData("three_nodes_v2.mnrm"));
+// Our writer produces exactly the hand-made bytes, from either file's roadmap: version 3 is
+// version 2 with the version field 3 and the four 64-bit fingerprint words (0: unknown, as
+// these files carry none) after it.
+TEST(Roadmap, WriterReproducesTheHandWrittenVersion2FileAsVersion3) {
+  const std::string v2 = fileBytes(roadmapData("three_nodes_v2.mnrm"));
+  ASSERT_EQ(v2.substr(4, 4), std::string("\x02\0\0\0", 4));
+  const std::string expected =
+      v2.substr(0, 4) + std::string("\x03\0\0\0", 4) + std::string(32, '\0') + v2.substr(8);
   const auto dir = std::filesystem::temp_directory_path() / "morphnav_roadmap_v2_test";
   std::filesystem::create_directories(dir);
   for (const char* name : {"three_nodes_v2.mnrm", "three_nodes.mnrm"}) {
@@ -543,7 +549,10 @@ TEST(Roadmap, RejectsCorruptVersion2Files) {
   mutated("cut in the header", "truncated file", [](std::string& b) { b.resize(30); });
   mutated("NaN radius", "corrupt header",
           [](std::string& b) { patch(b, kV2Radius, std::numeric_limits<double>::quiet_NaN()); });
-  mutated("version 3", "unsupported roadmap version 3",
+  mutated("version 4", "unsupported roadmap version 4",
+          [](std::string& b) { patch<std::uint32_t>(b, kV2Version, 4); });
+  // Version 3 adds 32 fingerprint bytes: a version-2 body labelled 3 is 32 bytes short.
+  mutated("version 3 without its fingerprint", "corrupt header",
           [](std::string& b) { patch<std::uint32_t>(b, kV2Version, 3); });
   mutated("version 0", "unsupported roadmap version 0",
           [](std::string& b) { patch<std::uint32_t>(b, kV2Version, 0); });
@@ -588,14 +597,14 @@ TEST(Roadmap, RejectsCorruptVersion2Files) {
   // The same through load(), which names the file.
   const auto dir = std::filesystem::temp_directory_path() / "morphnav_roadmap_v2_corrupt";
   std::filesystem::create_directories(dir);
-  std::string v3 = good;
-  patch<std::uint32_t>(v3, kV2Version, 3);
-  std::ofstream(dir / "v3.mnrm", std::ios::binary) << v3;
+  std::string v4 = good;
+  patch<std::uint32_t>(v4, kV2Version, 4);
+  std::ofstream(dir / "v4.mnrm", std::ios::binary) << v4;
   try {
-    planning::Roadmap::load(dir / "v3.mnrm");
-    ADD_FAILURE() << "version 3 accepted";
+    planning::Roadmap::load(dir / "v4.mnrm");
+    ADD_FAILURE() << "version 4 accepted";
   } catch (const planning::RoadmapFileError& e) {
-    EXPECT_NE(std::string(e.what()).find("v3.mnrm: unsupported roadmap version 3"),
+    EXPECT_NE(std::string(e.what()).find("v4.mnrm: unsupported roadmap version 4"),
               std::string::npos)
         << e.what();
   }
@@ -764,4 +773,66 @@ TEST(MmPrm, TheEdgeMemoryBoundCoversARealRoadmap) {
   // ... and refuses what does not fit, before building.
   p.memory_budget_bytes = static_cast<std::size_t>(bound / 2);
   EXPECT_THROW(planning::buildMmPrm(w->ctx, p), planning::RoadmapBudgetError);
+}
+
+TEST(Roadmap, AFileRemembersTheWorldItWasBuiltFor) {
+  // A roadmap loaded for another world planned through its walls; now the fingerprint says
+  // which part differs, and a file without one is validated again on the maps it is used on.
+  const auto sc = world::loadBuiltinScenario("cast_arena");
+  const auto maps = mapping::buildScenarioMaps(sc);
+  planning::MmPrmParams p;
+  p.ground_nodes = 300;
+  p.air_nodes = 300;
+  p.landmarks = 0;
+  planning::MultiModalPlanner mm(sc, maps, p);
+  mm.build();
+  const auto dir = std::filesystem::temp_directory_path() / "morphnav_fingerprint_test";
+  std::filesystem::create_directories(dir);
+  mm.save(dir / "r.mnrm");
+  planning::MultiModalPlanner same(sc, maps, p);
+  same.load(dir / "r.mnrm");
+  EXPECT_EQ(same.roadmap().countEdges(true), mm.roadmap().countEdges(true));
+  EXPECT_EQ(same.roadmap().fingerprint.world, mm.fingerprint().world);
+
+  const auto other_sc = world::loadBuiltinScenario("warehouse");
+  const auto other_maps = mapping::buildScenarioMaps(other_sc);
+  planning::MultiModalPlanner other(other_sc, other_maps, p);
+  try {
+    other.load(dir / "r.mnrm");
+    FAIL() << "another world's roadmap was accepted";
+  } catch (const planning::RoadmapFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("different world"), std::string::npos) << e.what();
+  }
+  planning::MmPrmParams q = p;
+  q.air_nodes = 301;
+  planning::MultiModalPlanner reparam(sc, maps, q);
+  try {
+    reparam.load(dir / "r.mnrm");
+    FAIL() << "a roadmap of other parameters was accepted";
+  } catch (const planning::RoadmapFileError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("roadmap parameters"), std::string::npos) << what;
+    EXPECT_EQ(what.find("world"), std::string::npos) << what;  // only what differs is named
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Roadmap, AFileWithoutFingerprintIsValidatedOnTheMapsItIsUsedOn) {
+  // The hand-made three-node graph (drive 0-1, flights to an air node above x = 0.5) loaded in
+  // a world with a wall across x = 0.5: no edge through the wall survives.
+  const auto w = testutil::MmPrmWorld::fromYaml(R"(
+scenario: {name: wall}
+world:
+  bounds_m: {min: [-2, -2, 0], max: [3, 2, 3]}
+  obstacles:
+    - {center_m: [0.5, 0], size_m: [0.1, 3.9, 2.9]}
+start: {position_m: [-1, 0]}
+goals:
+  - {position_m: [2, 0]}
+)");
+  planning::MultiModalPlanner mm(w->sc, w->maps, {});
+  mm.load(roadmapData("three_nodes_v2.mnrm"));
+  EXPECT_EQ(mm.roadmap().countEdges(true), 0u) << "ground edges through the wall";
+  EXPECT_EQ(mm.roadmap().countEdges(false), 0u) << "air edges through the wall";
+  EXPECT_FALSE(mm.roadmap().hasLazyFlags());
 }
