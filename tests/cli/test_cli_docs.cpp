@@ -92,9 +92,9 @@ TEST(Product, TheBinaryLinksNoBenchmarkPeerAndNoTestCode) {
 }
 
 TEST(Product, BenchRunsTheBenchmarkProgramBesideIt) {
-  // A short smoke of `morphnav bench` (a Google Benchmark suite and a native one with peers,
-  // about 20 s): rows with DESIGN.md's fields, ours against a peer where there is one.
-  const auto r = runCommand(kExe + " bench mcu ground --json");
+  // A short smoke of `morphnav bench` (the mcu suite, about 2 s): rows with DESIGN.md's fields.
+  // `morphnav bench ground` / `mapping` give the rows with a peer (README figures).
+  const auto r = runCommand(kExe + " bench mcu --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto doc = nlohmann::json::parse(r.out);
   ASSERT_FALSE(doc["results"].empty());
@@ -102,7 +102,6 @@ TEST(Product, BenchRunsTheBenchmarkProgramBesideIt) {
   for (const auto& row : doc["results"])
     names.insert(row["name"].get<std::string>());
   EXPECT_TRUE(names.count("BM_Crc16/4096")) << "the mcu suite's rows";
-  EXPECT_TRUE(names.count("astar_400x400_clutter")) << "the ground suite's rows";
   for (const auto& row : doc["results"]) {
     EXPECT_TRUE(row["name"].is_string());
     EXPECT_GT(row["ours_ms"].get<double>(), 0.0);

@@ -1,13 +1,16 @@
-# The report and the log of a real `morphnav demo` (the full stack, about a minute), checked by
+# The report and the log of a real `morphnav demo --omniscient` (both policies, about 2 s; the
+# full-stack demo's log is read in tests/cli/test_cli_run_log.cpp, and its report is the
+# README's picture), checked by
 # independent tools: the page in Debian's Chromium driven by playwright-core
 # (web/report/test/browser_test.mjs), the logs by @mcap/core + the official Foxglove schemas
-# (tests/interop/mcap_check.mjs). The demo report's screenshot is kept in test_runs/ (the
-# README's picture, docs/img/report_cast_arena.png, is one of them).
+# (tests/interop/mcap_check.mjs). The screenshots are kept in test_runs/. The README's picture
+# (docs/img/report_cast_arena.png) is the same test's screenshot of a full-stack demo:
+#   morphnav demo --out D && node web/report/test/browser_test.mjs D/report.html --screenshot P
 find_program(MORPHNAV_NODE_EXE node)
 set(runs ${CMAKE_BINARY_DIR}/test_runs)
 set(demo ${runs}/demo)
 add_test(NAME web.demo_run
-  COMMAND sh -c "rm -rf '${demo}' && '$<TARGET_FILE:morphnav>' demo --out '${demo}' > '${runs}/demo.txt'")
+  COMMAND sh -c "rm -rf '${demo}' && '$<TARGET_FILE:morphnav>' demo --omniscient --out '${demo}' > '${runs}/demo.txt'")
 set_tests_properties(web.demo_run PROPERTIES FIXTURES_SETUP demo_run TIMEOUT 600)
 file(MAKE_DIRECTORY ${runs})
 
