@@ -132,10 +132,6 @@ RunRecorder::RunRecorder(const world::Scenario& scenario, const std::filesystem:
 
 RunRecorder::~RunRecorder() = default;
 
-std::uint64_t RunRecorder::messagesLogged() const {
-  return mcap_ ? mcap_->messageCount() : 0;
-}
-
 json RunRecorder::logCounts() const {
   if (!mcap_) return nullptr;
   json topics = json::object();

@@ -74,7 +74,6 @@ class RunRecorder {
   /// caller adds: outcome, energies, timeline).
   nlohmann::json finish(double t, const mission::Executive& exec);
 
-  std::uint64_t messagesLogged() const;
   /// What the log holds: {"messages", "schemas", "chunks", "topics": {topic: messages}}; null
   /// without a log.
   nlohmann::json logCounts() const;

@@ -1,6 +1,7 @@
 #include "stack/run_report.hpp"
 
 #include "bridge/html_report.hpp"
+#include "core/logging.hpp"
 #include "stack/run_summary.hpp"
 
 namespace morphnav::stack {
@@ -45,6 +46,11 @@ json reportJson(const std::string& title, const std::vector<const RunResult*>& r
 
 bool writeReport(const std::filesystem::path& path, const std::string& title,
                  const std::vector<const RunResult*>& runs) {
+  if (!bridge::htmlReportAvailable()) {
+    // Said, not silent: the run directory is complete except for its report.
+    core::logger()->warn("no {}: {}", path.string(), bridge::htmlReportUnavailableReason());
+    return false;
+  }
   return bridge::writeHtmlReport(path, title, reportJson(title, runs));
 }
 
