@@ -1,5 +1,6 @@
 #include "core/geometry.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/units.hpp"
@@ -58,6 +59,13 @@ Pose3 Pose3::operator*(const Pose3& other) const {
 Pose3 Pose3::inverse() const {
   const Quat inv = orientation.conjugate();
   return {-(inv * position), inv};
+}
+
+double distanceToSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double l2 = ab.squaredNorm();
+  const double u = l2 > 1e-18 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+  return (a + u * ab - p).norm();
 }
 
 }  // namespace morphnav::core

@@ -28,6 +28,9 @@ double yawOf(const Quat& q);
 /// Roll, pitch, yaw of a rotation (inverse of quatFromRpy away from pitch = +-pi/2).
 Vec3 rpyOf(const Quat& q);
 
+/// Euclidean distance from p to the segment a-b (to a when a == b).
+double distanceToSegment(const Vec3& p, const Vec3& a, const Vec3& b);
+
 /// A rigid 3D pose: position in the parent frame and orientation of the child frame.
 struct Pose3 {
   Vec3 position = Vec3::Zero();
