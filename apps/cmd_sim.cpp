@@ -21,6 +21,7 @@ struct SimArgs {
   std::string faults;
   std::string perception = "truth";
   std::string map = "given";
+  std::string follower = "trajectory";
   stack::OnlineMapParams online;
   int camera_width = 0, camera_height = 0;
   bool json = false;
@@ -97,6 +98,10 @@ void registerSimCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--map", args->map,
                   "given (the scenario's geometry) | online (built from the camera, from empty)")
       ->capture_default_str();
+  cmd->add_option("--flight-follower", args->follower,
+                  "trajectory (jerk-limited, feed-forward, delay-compensated) | carrot (position "
+                  "only, the former follower)")
+      ->capture_default_str();
   cmd->add_option("--map-stride", args->online.stride, "online: pixels between depth rays")
       ->capture_default_str();
   cmd->add_option("--map-every", args->online.insert_every, "online: insert every n-th frame")
@@ -127,6 +132,11 @@ void registerSimCommand(CLI::App& app, int& exit_code) {
           !(args->online.max_range_m > 0.0) || !std::isfinite(args->online.max_range_m)) {
         throw InputError("--map-stride and --map-every must be >= 1, --map-range > 0");
       }
+      const auto follower = mission::parseFlightFollower(args->follower);
+      if (!follower)
+        throw InputError("--flight-follower: expected trajectory or carrot, got '" +
+                         args->follower + "'");
+      opt.executive.flight_follower = *follower;
       opt.online = args->online;
       opt.camera_width = args->camera_width;
       opt.camera_height = args->camera_height;

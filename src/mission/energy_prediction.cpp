@@ -17,16 +17,38 @@ double EnergyPredictor::segmentTime(const core::Vec3& a, const core::Vec3& b) co
   return t;
 }
 
+control::TrajectoryLimits flightTrajectoryLimits(const robot::AirLimits& air,
+                                                 const ExecutiveParams& params) {
+  control::TrajectoryLimits l;
+  l.speed_xy = std::min(air.cruise_speed, air.max_speed);
+  l.climb_rate = air.climb_rate;
+  l.descent_rate = air.descent_rate;
+  l.accel_xy = l.accel_z = params.trajectory_accel_mps2;
+  l.jerk = params.trajectory_jerk_mps3;
+  return l;
+}
+
+double EnergyPredictor::routeTime(const std::vector<core::Vec3>& route) const {
+  if (params_.flight_follower == FlightFollower::kTrajectory) {
+    if (route.empty()) return params_.fc_latency_s;
+    const control::FlightTrajectory traj(route,
+                                         flightTrajectoryLimits(energy_.profile().air, params_),
+                                         params_.trajectory_corner_deviation_m);
+    return traj.duration() + params_.fc_latency_s + params_.precise_arrival_settle_s;
+  }
+  // The first carrot waits for the vehicle to react; the carrot then moves at its speed, and
+  // the vehicle arrives one latency after the carrot stops.
+  double t = 2.0 * params_.fc_latency_s;
+  for (std::size_t i = 1; i < route.size(); ++i)
+    t += segmentTime(route[i - 1], route[i]);
+  return t;
+}
+
 double EnergyPredictor::flightTime(double altitude, const std::vector<core::Vec3>& route) const {
   const auto& air = energy_.profile().air;
   // Take-off: the command's latency, then the climb at the climb rate.
   double t = params_.fc_latency_s + altitude / air.climb_rate;
-  // The first carrot waits for the vehicle to react too; the carrot then moves at its speed,
-  // and the vehicle arrives one latency after the carrot stops.
-  t += params_.fc_latency_s;
-  for (std::size_t i = 1; i < route.size(); ++i)
-    t += segmentTime(route[i - 1], route[i]);
-  t += params_.fc_latency_s;
+  t += routeTime(route);
   // LAND: latency, then the hand-over height at LAND_SPEED.
   t += params_.fc_latency_s + params_.land_handover_height_m / params_.land_speed_mps;
   return t;

@@ -8,11 +8,17 @@
 
 #include <vector>
 
+#include "control/flight_trajectory.hpp"
 #include "core/geometry.hpp"
 #include "mission/mission_types.hpp"
 #include "robot/energy_model.hpp"
 
 namespace morphnav::mission {
+
+/// The trajectory follower's limits: the profile's cruise speed, climb and descent rates, the
+/// executive's trajectory acceleration and jerk.
+control::TrajectoryLimits flightTrajectoryLimits(const robot::AirLimits& air,
+                                                 const ExecutiveParams& params);
 
 class EnergyPredictor {
  public:
@@ -26,8 +32,12 @@ class EnergyPredictor {
   /// Carrot speed along a segment: v_f, slowed so the vertical part keeps the climb / descent
   /// rate and the horizontal part the profile's maximum speed.
   double segmentTime(const core::Vec3& a, const core::Vec3& b) const;
-  /// Seconds airborne for: take-off by `altitude`, the carrot along `route` (from the take-off
-  /// point to the LAND hand-over point), then LAND from the hand-over height.
+  /// Seconds from the first set-point along `route` until the vehicle holds its end: the
+  /// trajectory's duration plus one latency and the settling allowance (trajectory follower),
+  /// or the carrot's walk plus two latencies.
+  double routeTime(const std::vector<core::Vec3>& route) const;
+  /// Seconds airborne for: take-off by `altitude`, the set-points along `route` (from the
+  /// take-off point to the LAND hand-over point), then LAND from the hand-over height.
   double flightTime(double altitude, const std::vector<core::Vec3>& route) const;
   /// Energy of that flight: P_f x time + m g (net climb), clamped at >= 0 like C_f.
   double flightJ(double altitude, const std::vector<core::Vec3>& route) const;

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "control/dwa_local_planner.hpp"
+#include "control/flight_trajectory.hpp"
 #include "core/clock.hpp"
 #include "mapping/scenario_maps.hpp"
 #include "mission/energy_prediction.hpp"
@@ -94,6 +95,9 @@ class Executive {
   std::size_t legIndex() const { return leg_index_; }
   /// The grid A* path of the drive leg being executed (map x-y), empty when not driving.
   const std::vector<core::Vec2>& drivePath() const { return drive_path_; }
+  /// The path the flight setpoints walk along (take-off altitude, route, hand-over point above
+  /// the landing spot), empty before the first take-off; LAND then descends to the leg's target.
+  const std::vector<core::Vec3>& flightPath() const { return carrot_path_; }
   /// What the robot is told to reach now: the flight setpoint last sent (flying, landing) or
   /// the drive leg's end point (driving); nullopt in the other states.
   std::optional<core::Vec3> reference() const;
@@ -159,6 +163,11 @@ class Executive {
   void tickLanding();
   void tickDisarming();
   void tickHolding();
+  /// (Re)starts following carrot_path_ from its first point: the trajectory or the carrot.
+  void startFollowing();
+  /// Progress along the path (carrot_s_), then the set-point for now.
+  void advanceSetpoint();
+  void sendSetpoint();
   void sendCarrot();
   /// Top (m) of the known-occupied voxels within the UAS sphere of the route ahead, if any.
   std::optional<double> obstacleTopAhead() const;
@@ -223,6 +232,8 @@ class Executive {
   std::optional<core::Vec3> carrot_sent_;  ///< the flight setpoint last sent (reference())
   double carrot_s_ = 0.0, carrot_length_ = 0.0;
   double carrot_last_s_ = 0.0;
+  control::FlightTrajectory traj_;  ///< FlightFollower::kTrajectory: over carrot_path_
+  double traj_start_ = 0.0;
   bool land_sent_ = false;
   double hold_until_ = 0.0;
   bool hold_in_air_ = false;

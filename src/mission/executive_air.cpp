@@ -68,25 +68,71 @@ void Executive::tickTakingOff() {
   }
   const auto& pos = fc.state().position;
   if (!pos || pos->z() < surface_z_ + leg.takeoff_altitude - params_.takeoff_tolerance_m) return;
-  // The carrot path: here, the route, then above the landing point at the hand-over height.
-  carrot_path_ = {*pos};
+  // The flight path: here, the route, then above the landing point at the hand-over height.
+  // A trajectory starts where the take-off climb is going (the autopilot is still climbing
+  // the last take-off_tolerance_m, and reaches it before the first set-point acts).
+  carrot_path_ = {params_.flight_follower == FlightFollower::kTrajectory
+                      ? core::Vec3(pos->x(), pos->y(), surface_z_ + leg.takeoff_altitude)
+                      : *pos};
   for (const auto& w : leg.route)
     carrot_path_.push_back(w);
   const core::Vec3 handover = leg.target + core::Vec3(0, 0, params_.land_handover_height_m);
   if ((carrot_path_.back() - handover).norm() > 1e-3) carrot_path_.push_back(handover);
-  carrot_length_ = 0.0;
-  double expected = 0.0;
-  for (std::size_t i = 1; i < carrot_path_.size(); ++i) {
-    carrot_length_ += (carrot_path_[i] - carrot_path_[i - 1]).norm();
-    expected += predictor_.segmentTime(carrot_path_[i - 1], carrot_path_[i]);
-  }
-  carrot_s_ = 0.0;
-  carrot_last_s_ = now();
+  startFollowing();
   reports_[goal_index_].predicted_air_j +=
       predictor_.flightJ(leg.takeoff_altitude, {carrot_path_.begin(), carrot_path_.end()});
   transition(State::kFlying, "reached take-off altitude");
-  deadline_ = motionDeadline(expected);
+  deadline_ = motionDeadline(predictor_.routeTime(carrot_path_));
+  sendSetpoint();
+}
+
+void Executive::startFollowing() {
+  carrot_length_ = 0.0;
+  for (std::size_t i = 1; i < carrot_path_.size(); ++i)
+    carrot_length_ += (carrot_path_[i] - carrot_path_[i - 1]).norm();
+  carrot_s_ = 0.0;
+  carrot_last_s_ = now();
+  if (params_.flight_follower == FlightFollower::kTrajectory) {
+    traj_ = control::FlightTrajectory(carrot_path_, flightTrajectoryLimits(profile_.air, params_),
+                                      params_.trajectory_corner_deviation_m);
+    traj_start_ = now();
+    carrot_length_ = traj_.length();  // its corners are rounded: shorter than the polyline
+  }
+}
+
+void Executive::sendSetpoint() {
+  if (params_.flight_follower == FlightFollower::kTrajectory) {
+    const double t = now() - traj_start_;
+    const auto sp = control::compensatedSetpoint(
+        traj_, t,
+        {params_.fc_pose_delay_s, params_.fc_velocity_delay_s, params_.fc_attitude_lag_s});
+    ctx_.fc->followSetpoint({sp.position, sp.velocity, sp.acceleration, std::nullopt});
+    // The set-point acts one latency later: where the vehicle is to be now.
+    carrot_sent_ = traj_.at(t - params_.fc_latency_s).position;
+    return;
+  }
   sendCarrot();
+}
+
+void Executive::advanceSetpoint() {
+  if (params_.flight_follower == FlightFollower::kTrajectory) {
+    carrot_s_ = traj_.arcLengthAt(now() - traj_start_);
+    return;
+  }
+  const double dt = now() - carrot_last_s_;
+  carrot_last_s_ = now();
+  // Advance the carrot at the speed of the segment it is on.
+  double s = carrot_s_;
+  for (std::size_t i = 1; i < carrot_path_.size(); ++i) {
+    const double len = (carrot_path_[i] - carrot_path_[i - 1]).norm();
+    if (s < len) {
+      const double v =
+          len / std::max(1e-6, predictor_.segmentTime(carrot_path_[i - 1], carrot_path_[i]));
+      carrot_s_ = std::min(carrot_length_, carrot_s_ + v * dt);
+      break;
+    }
+    s -= len;
+  }
 }
 
 void Executive::sendCarrot() {
@@ -193,14 +239,8 @@ bool Executive::rerouteOverObstacle(double top_z) {
     path.push_back(w);
   }
   carrot_path_ = path;
-  carrot_s_ = 0.0;
-  carrot_length_ = 0.0;
-  for (std::size_t i = 1; i < carrot_path_.size(); ++i)
-    carrot_length_ += (carrot_path_[i] - carrot_path_[i - 1]).norm();
-  double expected = 0.0;
-  for (std::size_t i = 1; i < carrot_path_.size(); ++i)
-    expected += predictor_.segmentTime(carrot_path_[i - 1], carrot_path_[i]);
-  deadline_ = std::max(deadline_, motionDeadline(expected));
+  startFollowing();
+  deadline_ = std::max(deadline_, motionDeadline(predictor_.routeTime(carrot_path_)));
   return true;
 }
 
@@ -219,30 +259,24 @@ void Executive::tickFlying() {
       }
     }
   }
-  const double dt = now() - carrot_last_s_;
-  carrot_last_s_ = now();
-  // Advance the carrot at the speed of the segment it is on.
-  double s = carrot_s_;
-  for (std::size_t i = 1; i < carrot_path_.size(); ++i) {
-    const double len = (carrot_path_[i] - carrot_path_[i - 1]).norm();
-    if (s < len) {
-      const double v =
-          len / std::max(1e-6, predictor_.segmentTime(carrot_path_[i - 1], carrot_path_[i]));
-      carrot_s_ = std::min(carrot_length_, carrot_s_ + v * dt);
-      break;
-    }
-    s -= len;
-  }
-  sendCarrot();
+  advanceSetpoint();
+  sendSetpoint();
   const auto& fs = ctx_.fc->state();
   // Arrival from the autopilot's position, or from our localization when the link is lost.
   std::optional<core::Vec3> pos = fs.position;
   core::Vec3 vel = fs.velocity;
   if (!fs.connected && pose_) pos = pose_->pose.position, vel = pose_->velocity;
   if (carrot_s_ < carrot_length_ || !pos) return;
+  // The trajectory's last set-points take effect one latency after they are sent: until then
+  // the autopilot is still flying it, whatever it reports now.
+  if (params_.flight_follower == FlightFollower::kTrajectory &&
+      now() - traj_start_ < traj_.duration() + params_.fc_latency_s)
+    return;
   const core::Vec3 err = *pos - carrot_path_.back();
-  if (err.head<2>().norm() > params_.arrival_xy_m || std::abs(err.z()) > params_.arrival_z_m ||
-      vel.norm() > params_.arrival_speed_mps)
+  const bool precise = params_.flight_follower == FlightFollower::kTrajectory;
+  if (err.head<2>().norm() > (precise ? params_.precise_arrival_xy_m : params_.arrival_xy_m) ||
+      std::abs(err.z()) > params_.arrival_z_m ||
+      vel.norm() > (precise ? params_.precise_arrival_speed_mps : params_.arrival_speed_mps))
     return;
   cmd_ = ctx_.fc->land();
   land_sent_ = true;

@@ -44,4 +44,14 @@ std::optional<Policy> parsePolicy(std::string_view text) {
   return std::nullopt;
 }
 
+std::string_view flightFollowerName(FlightFollower f) {
+  return f == FlightFollower::kTrajectory ? "trajectory" : "carrot";
+}
+
+std::optional<FlightFollower> parseFlightFollower(std::string_view text) {
+  if (text == "trajectory") return FlightFollower::kTrajectory;
+  if (text == "carrot") return FlightFollower::kCarrot;
+  return std::nullopt;
+}
+
 }  // namespace morphnav::mission

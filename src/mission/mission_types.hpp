@@ -31,6 +31,17 @@ enum class Policy { kGroundFirst, kEnergyOptimal };
 std::string_view policyName(Policy p);  ///< "ground-first", "energy-optimal"
 std::optional<Policy> parsePolicy(std::string_view text);
 
+/// How the executive streams flight set-points.
+enum class FlightFollower {
+  /// A jerk-limited trajectory through the flight path (control::FlightTrajectory), streamed as
+  /// position + velocity + acceleration, compensated for the autopilot's loop delays.
+  kTrajectory,
+  /// Position only: a carrot walking the path at each segment's speed (the former follower).
+  kCarrot,
+};
+std::string_view flightFollowerName(FlightFollower f);  ///< "trajectory", "carrot"
+std::optional<FlightFollower> parseFlightFollower(std::string_view text);
+
 struct Transition {
   double time_s = 0.0;
   State from = State::kIdle;
@@ -55,6 +66,31 @@ struct GoalReport {
 struct ExecutiveParams {
   double tick_s = 0.1;  ///< control cycle (DWA period)
   // Flight.
+  FlightFollower flight_follower = FlightFollower::kTrajectory;
+  /// Trajectory follower (control::FlightTrajectory): acceleration and jerk along the path, the
+  /// profile's max_accel and the autopilot's PSC_JERK_XY (its input shaping follows such a
+  /// trajectory exactly; its feedback keeps twice the acceleration for corrections); speeds are
+  /// the profile's cruise speed, climb and descent rates. Corners are rounded within
+  /// trajectory_corner_deviation_m of the planned path (part of the flight's tracking budget,
+  /// planning/README.md).
+  double trajectory_accel_mps2 = 1.5;
+  double trajectory_jerk_mps3 = 5.0;
+  double trajectory_corner_deviation_m = 0.03;
+  /// The autopilot's loop delays the trajectory follower compensates
+  /// (control::compensatedSetpoint): ages of the position and velocity estimates its controller
+  /// acts on, and its lean response. Identified from a step response; the simulator's values.
+  double fc_pose_delay_s = 0.3;
+  double fc_velocity_delay_s = 0.1;
+  double fc_attitude_lag_s = 0.15;
+  /// Trajectory follower: LAND is sent once the autopilot holds the hand-over point this close
+  /// horizontally and this still (the carrot follower uses arrival_xy_m, arrival_speed_mps).
+  double precise_arrival_xy_m = 0.03;
+  double precise_arrival_speed_mps = 0.05;
+  /// What the energy prediction allows for that: the mean time, after the trajectory's last
+  /// set-point acted, until the autopilot's residual sway (a lightly damped mode of its delayed
+  /// loop, about 3 s and a few cm in the simulator) is within them: 0.05-2.1 s over the
+  /// shipped scenarios' flights.
+  double precise_arrival_settle_s = 1.0;
   double carrot_lookahead_m = 0.8;  ///< stream the next waypoint when within this distance
   /// In flight, on each map change: known obstacles within the UAS sphere + margin of the next
   /// flight_check_ahead_m of the route make the executive climb over them (or land when that

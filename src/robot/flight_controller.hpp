@@ -38,6 +38,13 @@ enum class FlightEventType {
   kStatusText
 };
 
+struct GuidedSetpoint {
+  core::Vec3 position = core::Vec3::Zero();      ///< ENU, m
+  core::Vec3 velocity = core::Vec3::Zero();      ///< ENU, m/s
+  core::Vec3 acceleration = core::Vec3::Zero();  ///< ENU, m/s^2
+  std::optional<double> yaw;                     ///< ENU, rad
+};
+
 struct FlightEvent {
   FlightEventType type;
   double time_s = 0.0;
@@ -65,6 +72,10 @@ class FlightController {
 
   /// Position target (ENU) with optional yaw (ENU); a set-point, not acknowledged.
   virtual void goTo(const core::Vec3& position, std::optional<double> yaw) = 0;
+  /// Position target with velocity and acceleration feed-forward (ENU), for a time-parameterised
+  /// trajectory streamed at >= 10 Hz; the autopilot moves the target on with them between
+  /// set-points. Not acknowledged.
+  virtual void followSetpoint(const GuidedSetpoint& setpoint) = 0;
   /// External-navigation pose for the EKF (SLAM output), ENU body FLU.
   virtual void sendVisionPose(const core::Pose3& pose, double stamp_s) = 0;
 };

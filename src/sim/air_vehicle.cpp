@@ -52,7 +52,7 @@ AirVehicle::AirVehicle(const robot::RobotProfile& profile, const AirSimParams& p
 void AirVehicle::reset(const Vec3& position, double yaw) {
   phase_ = FlightPhase::kDisarmed;
   p_ = position;
-  v_ = a_rotor_ = a_cmd_ = vel_integral_ = Vec3::Zero();
+  v_ = a_rotor_ = a_cmd_ = vel_integral_ = target_v_ = target_a_ = Vec3::Zero();
   ref_p_ = position;
   ref_v_ = ref_a_ = Vec3::Zero();
   on_surface_ = true;
@@ -97,6 +97,15 @@ void AirVehicle::setPositionTarget(const Vec3& position, std::optional<double> y
   queue_.push_back({CmdKind::kTarget, now_ns_ + latency_ns_, position, yaw, 0.0});
 }
 
+void AirVehicle::setTrajectoryTarget(const Vec3& position, const Vec3& velocity,
+                                     const Vec3& acceleration, std::optional<double> yaw) {
+  if (!position.allFinite() || !velocity.allFinite() || !acceleration.allFinite() ||
+      (yaw && !std::isfinite(*yaw)))
+    return;
+  queue_.push_back(
+      {CmdKind::kTarget, now_ns_ + latency_ns_, position, yaw, 0.0, velocity, acceleration});
+}
+
 std::optional<Vec3> AirVehicle::activeTarget() const {
   if (!has_target_) return std::nullopt;
   return target_;
@@ -121,6 +130,7 @@ void AirVehicle::apply(const Command& c, double surface_z) {
       phase_ = FlightPhase::kTakingOff;
       target_ = Vec3(p_.x(), p_.y(), surface_z + c.altitude);
       target_yaw_ = yaw_;
+      target_v_ = target_a_ = Vec3::Zero();
       has_target_ = true;
       ref_p_ = p_;
       ref_v_ = ref_a_ = Vec3::Zero();
@@ -129,12 +139,16 @@ void AirVehicle::apply(const Command& c, double surface_z) {
       if (landed()) return;
       phase_ = FlightPhase::kLanding;
       target_ = ref_p_;  // hold the horizontal reference, descend
+      target_v_ = target_a_ = Vec3::Zero();
       return;
     case CmdKind::kTarget:
       // ArduCopter ignores guided targets until airborne; a target ends the take-off climb.
       if (landed() || phase_ == FlightPhase::kLanding) return;
       phase_ = FlightPhase::kFlying;
       target_ = c.position;
+      target_v_ = c.velocity;
+      target_a_ = c.acceleration;
+      target_since_ns_ = now_ns_;
       if (c.yaw) target_yaw_ = *c.yaw;
       has_target_ = true;
       return;
@@ -150,27 +164,41 @@ Vec3 AirVehicle::wind(double dt) {
   return params_.wind_mean_mps + gust_;
 }
 
+void AirVehicle::advanceTarget(double dt) {
+  // ModeGuided::posvelaccel_control_run: the target moves on with its own velocity and
+  // acceleration; after the guided timeout without a new one it stops where it is.
+  if (target_v_.isZero() && target_a_.isZero()) return;
+  if (now_ns_ - target_since_ns_ > core::secondsToNs(params_.guided_timeout_s)) {
+    target_v_ = target_a_ = Vec3::Zero();
+    return;
+  }
+  target_ += target_v_ * dt + 0.5 * target_a_ * dt * dt;
+  target_v_ += target_a_ * dt;
+}
+
 void AirVehicle::shapeReference(double dt, double surface_z) {
-  // AC_PosControl input shaping: a kinematic reference moves towards the target within the
-  // speed, acceleration and jerk limits; it is exact (no delay), the feedback below is not.
+  // AC_PosControl input shaping (input_pos_vel_accel_xy / _z): a kinematic reference moves
+  // towards the target within the speed, acceleration and jerk limits, with the target's
+  // velocity and acceleration as feed-forward; it is exact (no delay), the feedback below is not.
   const auto& lim = profile_.air;
   Vec3 v_des;
   const Eigen::Vector2d e_xy = (target_ - ref_p_).head<2>();
   const double d = e_xy.norm();
-  v_des.head<2>() =
+  const Eigen::Vector2d correction =
       d > 1e-12 ? Eigen::Vector2d(
                       e_xy / d *
                       std::min(lim.max_speed, sqrtController(d, params_.pos_p_xy, lim.max_accel)))
                 : Eigen::Vector2d::Zero();
+  v_des.head<2>() = limitNorm(target_v_.head<2>() + correction, lim.max_speed);
   if (phase_ == FlightPhase::kLanding) {
     const double height = ref_p_.z() - surface_z;
     v_des.z() = -(height > params_.land_slow_height_m ? lim.descent_rate : params_.land_speed_mps);
   } else {
-    v_des.z() =
-        std::clamp(sqrtController(target_.z() - ref_p_.z(), params_.pos_p_z, params_.max_accel_z),
-                   -lim.descent_rate, lim.climb_rate);
+    v_des.z() = std::clamp(target_v_.z() + sqrtController(target_.z() - ref_p_.z(), params_.pos_p_z,
+                                                          params_.max_accel_z),
+                           -lim.descent_rate, lim.climb_rate);
   }
-  Vec3 a_des = params_.vel_p_xy * (v_des - ref_v_);
+  Vec3 a_des = target_a_ + params_.vel_p_xy * (v_des - ref_v_);
   a_des.head<2>() = limitNorm(a_des.head<2>(), lim.max_accel);
   a_des.z() = std::clamp(a_des.z(), -params_.max_accel_z, params_.max_accel_z);
   const Vec3 da = a_des - ref_a_;
@@ -234,6 +262,7 @@ void AirVehicle::step(double dt, double surface_z) {
   const bool powered = phase_ == FlightPhase::kTakingOff || phase_ == FlightPhase::kFlying ||
                        phase_ == FlightPhase::kLanding;
   if (powered) {
+    if (phase_ == FlightPhase::kFlying) advanceTarget(dt);
     control(dt, surface_z, est);
   } else {
     a_rotor_ = a_cmd_ = vel_integral_ = Vec3::Zero();
@@ -291,7 +320,7 @@ void AirVehicle::contact(double dt, double surface_z) {
     phase_ = was_landing ? FlightPhase::kDisarmed : FlightPhase::kArmedLanded;  // LAND disarms
     has_target_ = false;
     v_.setZero();
-    a_rotor_ = a_cmd_ = vel_integral_ = ref_v_ = ref_a_ = Vec3::Zero();
+    a_rotor_ = a_cmd_ = vel_integral_ = ref_v_ = ref_a_ = target_v_ = target_a_ = Vec3::Zero();
     ref_p_ = p_;
     touch_time_ = 0.0;
   }
@@ -302,7 +331,7 @@ void AirVehicle::blockAt(const Vec3& position) {
   v_.setZero();
   a_cmd_ = a_rotor_ = vel_integral_ = Vec3::Zero();
   ref_p_ = position;  // the crash stops the reference too
-  ref_v_ = ref_a_ = Vec3::Zero();
+  ref_v_ = ref_a_ = target_v_ = target_a_ = Vec3::Zero();
 }
 
 }  // namespace morphnav::sim

@@ -43,6 +43,13 @@ class AirVehicle {
   bool takeoff(double altitude_above_surface);  ///< only when armed and landed
   bool land();                                  ///< only when airborne
   void setPositionTarget(const core::Vec3& position, std::optional<double> yaw);
+  /// A guided target with velocity and acceleration feed-forward (ArduCopter's
+  /// SET_POSITION_TARGET_LOCAL_NED with position, velocity and acceleration): the target moves on
+  /// with them (p += v dt + a dt^2 / 2, v += a dt) until the next one, and stops (velocity and
+  /// acceleration zeroed, position held) guided_timeout_s after the last, as ArduCopter's
+  /// GUID_TIMEOUT.
+  void setTrajectoryTarget(const core::Vec3& position, const core::Vec3& velocity,
+                           const core::Vec3& acceleration, std::optional<double> yaw);
 
   /// Advances by dt; `surface_z` is world.surfaceHeightAt() under the vehicle.
   void step(double dt, double surface_z);
@@ -76,12 +83,14 @@ class AirVehicle {
     core::Vec3 position;
     std::optional<double> yaw;
     double altitude;
+    core::Vec3 velocity = core::Vec3::Zero(), acceleration = core::Vec3::Zero();
   };
   struct Estimate {
     core::Vec3 p, v;
     double yaw;
   };
   void apply(const Command& c, double surface_z);
+  void advanceTarget(double dt);
   void shapeReference(double dt, double surface_z);
   void control(double dt, double surface_z, const Estimate& est);
   void contact(double dt, double surface_z);
@@ -101,6 +110,8 @@ class AirVehicle {
   core::Vec3 vel_integral_ = core::Vec3::Zero();
   double yaw_ = 0.0, yaw_rate_ = 0.0, yaw_rate_cmd_ = 0.0;
   core::Vec3 target_ = core::Vec3::Zero();
+  core::Vec3 target_v_ = core::Vec3::Zero(), target_a_ = core::Vec3::Zero();  // feed-forward
+  std::int64_t target_since_ns_ = 0;
   double target_yaw_ = 0.0;
   bool has_target_ = false;
   double touch_time_ = 0.0;

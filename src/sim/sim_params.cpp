@@ -53,6 +53,7 @@ void readAir(const ConfigNode& n, AirSimParams& a) {
   num(n, "max_lean_rad", a.max_lean_rad, Range::between(0.05, 1.2));
   num(n, "land_speed_mps", a.land_speed_mps, Range::positive());
   num(n, "land_slow_height_m", a.land_slow_height_m, Range::nonNegative());
+  num(n, "guided_timeout_s", a.guided_timeout_s, Range::positive());
   num(n, "land_detect_s", a.land_detect_s, Range::positive());
   num(n, "hard_landing_speed_mps", a.hard_landing_speed_mps, Range::positive());
   num(n, "drag_coefficient_kgpm", a.drag_coefficient, Range::nonNegative());

@@ -43,8 +43,9 @@ struct AirSimParams {
   double yaw_p = 2.0;          ///< rad/s per rad
   double yaw_accel_max = 3.0;  ///< rad/s^2
   double yaw_time_constant_s = 0.2;
-  double max_lean_rad = 0.5236;         ///< 30 deg (ANGLE_MAX 3000)
-  double land_speed_mps = 0.3;          ///< final descent (LAND_SPEED)
+  double max_lean_rad = 0.5236;   ///< 30 deg (ANGLE_MAX 3000)
+  double land_speed_mps = 0.3;    ///< final descent (LAND_SPEED)
+  double guided_timeout_s = 3.0;  ///< GUID_TIMEOUT: a moving target stops this long after the last
   double land_slow_height_m = 1.0;      ///< below this height above the surface, land_speed
   double land_detect_s = 0.5;           ///< on the surface and still for this long -> landed
   double hard_landing_speed_mps = 1.5;  ///< touchdown faster than this is an event

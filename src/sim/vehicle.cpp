@@ -125,6 +125,11 @@ void Vehicle::setPositionTarget(const Vec3& position, std::optional<double> yaw)
   air_.setPositionTarget(position, yaw);
 }
 
+void Vehicle::setTrajectoryTarget(const Vec3& position, const Vec3& velocity,
+                                  const Vec3& acceleration, std::optional<double> yaw) {
+  air_.setTrajectoryTarget(position, velocity, acceleration, yaw);
+}
+
 AirState Vehicle::airState() const {
   AirState s;
   s.phase = air_.phase();

@@ -84,6 +84,10 @@ class Vehicle {
   bool takeoff(double altitude_above_surface);
   bool land();
   void setPositionTarget(const core::Vec3& position, std::optional<double> yaw = std::nullopt);
+  /// AirVehicle::setTrajectoryTarget (position, velocity and acceleration feed-forward).
+  void setTrajectoryTarget(const core::Vec3& position, const core::Vec3& velocity,
+                           const core::Vec3& acceleration,
+                           std::optional<double> yaw = std::nullopt);
   AirState airState() const;
 
   // --- stepping ---

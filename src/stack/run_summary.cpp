@@ -22,6 +22,19 @@ nlohmann::json modeEnergyJson(double ground, double air, double transition) {
   return {{"ground", ground}, {"air", air}, {"transition", transition}};
 }
 
+nlohmann::json flightTrackingJson(const FlightTracking& f) {
+  return {{"samples", f.samples},
+          {"max_path_deviation_m", f.max_path_deviation_m},
+          {"rms_path_deviation_m", f.rms_path_deviation_m},
+          {"path_samples", f.path_samples},
+          {"takeoff_overshoot_m", f.takeoff_overshoot_m},
+          {"landing_errors_m", f.landing_errors_m},
+          {"max_landing_error_m", f.maxLandingError()},
+          {"min_horizontal_clearance_m", f.min_horizontal_clearance_m
+                                             ? nlohmann::json(*f.min_horizontal_clearance_m)
+                                             : nlohmann::json()}};
+}
+
 nlohmann::json summaryJson(const RunResult& r) {
   nlohmann::json goals = nlohmann::json::array();
   for (const auto& g : r.goals) {
@@ -50,6 +63,7 @@ nlohmann::json summaryJson(const RunResult& r) {
       {"morphs", r.morphs},
       {"transitions", trans},
       {"sim_failures", r.sim_failures},
+      {"flight_tracking", flightTrackingJson(r.flight)},
       {"sim_time_s", r.sim_time_s},
       {"wall_time_s", r.wall_time_s},
       {"outcome", r.outcome}};

@@ -16,6 +16,8 @@ nlohmann::json summaryJson(const RunResult& r);
 nlohmann::json transitionsJson(const std::vector<Transition>& log);
 /// {ground, air, transition} energies, J.
 nlohmann::json modeEnergyJson(double ground, double air, double transition);
+/// summary.json's flight_tracking block (FlightTracking).
+nlohmann::json flightTrackingJson(const FlightTracking& f);
 /// Creates `dir` and checks that it can be written, before a run (its log.mcap is written while
 /// the run goes). Throws std::runtime_error naming the problem.
 void prepareRunDirectory(const std::filesystem::path& dir);

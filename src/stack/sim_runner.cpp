@@ -304,6 +304,7 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
   const std::int64_t tick_ns = core::secondsToNs(opt.executive.tick_s);
   std::int64_t next_tick = 0;
   std::vector<bool> placed(opt.world_changes.size(), false);
+  FlightTrackingMeter tracking;
   pump();
   exec.start(sc.goals);
   while (!exec.finished() && sim.time() < opt.time_limit_s) {
@@ -360,6 +361,7 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
       const double t0 = core::threadCpuMs();
       exec.tick();
       out.stages.executive_ms += core::threadCpuMs() - t0;
+      tracking.sample(t, sim.world(), sim.vehicle(), exec);
       std::size_t now_reached = 0;
       for (const auto& g : exec.goals())
         now_reached += g.reached;
@@ -395,6 +397,7 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
     out.predicted_transition_j += g.predicted_transition_j;
   }
   out.collisions = sim.collisionCount();
+  out.flight = tracking.result();
   for (const auto& e : sim.eventLog())
     if (sim::isFailure(e.type)) {
       // Safety before success: the executive cannot know of a collision, fall or hard landing

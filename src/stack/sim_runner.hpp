@@ -16,6 +16,7 @@
 #include "mapping/scenario_maps.hpp"
 #include "mission/executive.hpp"
 #include "planning/multimodal_planner.hpp"
+#include "stack/flight_tracking.hpp"
 #include "stack/online_map.hpp"
 #include "stack/sim_pose_localization.hpp"
 #include "stack/slam_localization.hpp"
@@ -107,6 +108,7 @@ struct RunResult {
   double predicted_ground_j = 0.0, predicted_air_j = 0.0, predicted_transition_j = 0.0;
   int collisions = 0;
   std::vector<std::string> sim_failures;  ///< collision / fall / hard landing events
+  FlightTracking flight;                  ///< flight path and landing errors on ground truth
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
   std::string trajectory_csv;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "control/flight_trajectory.hpp"
 #include "sim_test_util.hpp"
 
 using namespace morphnav;
@@ -80,6 +81,76 @@ TEST(Air, ReachesAndHoldsTargetWithVisibleOvershoot) {
   EXPECT_LT(overshoot_x, 0.6);
   EXPECT_LT(overshoot_z, 0.5);
   EXPECT_FALSE(f.sim.failed());
+}
+
+// A 4 m step flown as a jerk-limited trajectory streamed at 10 Hz with velocity and acceleration
+// feed-forward, compensated for the controller's delays (control::compensatedSetpoint, the
+// executive's defaults), against the same step as one position target (the test above): the
+// overshoot the paper saw is the position-only follower's.
+struct StepResult {
+  double overshoot_x = 0.0;                   ///< beyond the target
+  double max_cross_m = 0.0;                   ///< off the line, y
+  double arrival_s = 0.0;                     ///< within 5 cm of the target, from the first command
+  double hold_z_pp = 0.0, hold_yaw_pp = 0.0;  ///< peak to peak over the last 5 s
+  double final_err_m = 0.0;
+};
+StepResult flyStep(bool feed_forward) {
+  Flight f;
+  EXPECT_TRUE(f.airborne(1.5));
+  f.sim.runFor(10.0);
+  const core::Vec3 start = f.sim.vehicle().pose().position;
+  const core::Vec3 target = start + core::Vec3(4.0, 0.0, 0.0);
+  const control::TrajectoryLimits lim{1.0, 0.75, 0.5, 1.5, 1.5, 5.0};
+  const control::FlightTrajectory traj({start, target}, lim);
+  const auto& air = f.sim.params().air;
+  const control::AutopilotDelays delays{air.feedback_delay_s, air.velocity_delay_s,
+                                        air.attitude_time_constant_s};
+  StepResult r;
+  const double t0 = f.sim.time();
+  double next_send = t0;
+  double zmin = 1e9, zmax = -1e9, ymin = 1e9, ymax = -1e9;
+  bool arrived = false;
+  while (f.sim.time() < t0 + 20.0) {
+    if (f.sim.time() >= next_send) {
+      next_send += 0.1;
+      if (feed_forward) {
+        const auto sp = control::compensatedSetpoint(traj, f.sim.time() - t0, delays);
+        f.sim.vehicle().setTrajectoryTarget(sp.position, sp.velocity, sp.acceleration);
+      } else if (f.sim.time() == t0) {
+        f.sim.vehicle().setPositionTarget(target);
+      }
+    }
+    f.sim.step();
+    const auto& p = f.sim.vehicle().pose().position;
+    r.overshoot_x = std::max(r.overshoot_x, p.x() - target.x());
+    r.max_cross_m = std::max(r.max_cross_m, std::abs(p.y() - start.y()));
+    if (!arrived && (p - target).norm() < 0.05) arrived = true, r.arrival_s = f.sim.time() - t0;
+    if (f.sim.time() > t0 + 15.0) {
+      zmin = std::min(zmin, p.z()), zmax = std::max(zmax, p.z());
+      const double yaw = f.sim.vehicle().pose().yaw();
+      ymin = std::min(ymin, yaw), ymax = std::max(ymax, yaw);
+    }
+  }
+  r.final_err_m = (f.sim.vehicle().pose().position - target).norm();
+  r.hold_z_pp = zmax - zmin;
+  r.hold_yaw_pp = ymax - ymin;
+  EXPECT_FALSE(f.sim.failed());
+  return r;
+}
+
+TEST(Air, TrajectorySetpointsWithFeedForwardStepWithoutOvershoot) {
+  const StepResult pos = flyStep(false), traj = flyStep(true);
+  std::printf("4 m step   overshoot  arrival (5 cm)  final error  hold z / yaw p-p (last 5 s)\n");
+  for (const auto& [name, r] : {std::pair{"position", pos}, std::pair{"traj+ff", traj}})
+    std::printf("%-9s  %.3f m    %.2f s          %.3f m      %.3f m / %.4f rad\n", name,
+                r.overshoot_x, r.arrival_s, r.final_err_m, r.hold_z_pp, r.hold_yaw_pp);
+  EXPECT_LE(traj.overshoot_x, 0.05);
+  EXPECT_GT(pos.overshoot_x, 0.2);  // the follower it replaces, same simulator
+  EXPECT_LT(traj.max_cross_m, 0.01);
+  // Holding after settling: within +-2 cm and +-1 degree.
+  EXPECT_LT(traj.hold_z_pp, 0.04);
+  EXPECT_LT(traj.hold_yaw_pp, 2.0 * 0.01745);
+  EXPECT_LT(traj.final_err_m, 0.05);
 }
 
 // Peak horizontal speed and climb rate on a long diagonal flight.

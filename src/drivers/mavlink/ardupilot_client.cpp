@@ -365,6 +365,24 @@ void ArdupilotClient::goTo(const core::Vec3& position, std::optional<double> yaw
   send(t);
 }
 
+void ArdupilotClient::followSetpoint(const robot::GuidedSetpoint& sp) {
+  SetPositionTargetLocalNed t;
+  t.time_boot_ms = bootMs();
+  t.target_system = target_sysid_;
+  t.target_component = target_compid_;
+  t.coordinate_frame = mav_frame::kLocalNed;
+  t.type_mask = sp.yaw ? type_mask::kPosVelAccelYaw : type_mask::kPosVelAccel;
+  const core::Vec3 p = core::enuToNed(sp.position), v = core::enuToNed(sp.velocity),
+                   a = core::enuToNed(sp.acceleration);
+  t.x = static_cast<float>(p.x()), t.y = static_cast<float>(p.y()), t.z = static_cast<float>(p.z());
+  t.vx = static_cast<float>(v.x()), t.vy = static_cast<float>(v.y()),
+  t.vz = static_cast<float>(v.z());
+  t.afx = static_cast<float>(a.x()), t.afy = static_cast<float>(a.y()),
+  t.afz = static_cast<float>(a.z());
+  if (sp.yaw) t.yaw = static_cast<float>(core::yawEnuToNed(*sp.yaw));
+  send(t);
+}
+
 void ArdupilotClient::sendVisionPose(const core::Pose3& pose, double stamp_s) {
   const std::int64_t now = clock_.nowNs();
   while (!vision_times_ns_.empty() && now - vision_times_ns_.front() > 1'000'000'000)

@@ -82,6 +82,9 @@ class ArdupilotClient final : public robot::FlightController {
   robot::CommandStatus commandStatus(robot::CommandTicket ticket) const override;
 
   void goTo(const core::Vec3& position, std::optional<double> yaw) override;
+  /// SET_POSITION_TARGET_LOCAL_NED with position, velocity and acceleration (type_mask 0x0C00,
+  /// 0x0800 with a yaw), ENU -> NED here.
+  void followSetpoint(const robot::GuidedSetpoint& setpoint) override;
   /// VISION_POSITION_ESTIMATE (or ODOMETRY): usec = stamp_s (capture time, clock seconds) in
   /// µs, pose ENU/FLU -> LOCAL_NED/FRD, covariance unknown (NaN first element).
   void sendVisionPose(const core::Pose3& pose, double stamp_s) override;

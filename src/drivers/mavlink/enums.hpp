@@ -85,6 +85,12 @@ namespace type_mask {
 constexpr std::uint16_t kPositionOnly = 3576;    // 0x0DF8: ignore vel, acc, yaw, yaw_rate
 constexpr std::uint16_t kPositionAndYaw = 2552;  // 0x09F8: as above but use yaw
 constexpr std::uint16_t kIgnoreYaw = 1024;
+constexpr std::uint16_t kIgnorePosition = 0x7, kIgnoreVelocity = 0x38, kIgnoreAccel = 0x1C0;
+constexpr std::uint16_t kForce = 512;  // afx..afz are a force, not an acceleration
+constexpr std::uint16_t kIgnoreYawRate = 2048;
+/// Position, velocity and acceleration used, yaw and yaw rate ignored: 0x0C00.
+constexpr std::uint16_t kPosVelAccel = kIgnoreYaw | kIgnoreYawRate;
+constexpr std::uint16_t kPosVelAccelYaw = kIgnoreYawRate;  // 0x0800
 }  // namespace type_mask
 
 namespace ekf_flag {  // EKF_STATUS_FLAGS (ardupilotmega.xml)

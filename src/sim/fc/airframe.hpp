@@ -41,6 +41,13 @@ class Airframe {
   virtual bool land() = 0;
   /// Fly to `position` (ENU) and hold, with an optional heading (ENU yaw).
   virtual void setPositionTarget(const core::Vec3& position, std::optional<double> yaw) = 0;
+  /// A target with velocity and acceleration feed-forward, moving on with them until the next
+  /// (ModeGuided pos-vel-accel). Airframes without feed-forward take the position alone.
+  virtual void setTrajectoryTarget(const core::Vec3& position, const core::Vec3& velocity,
+                                   const core::Vec3& acceleration, std::optional<double> yaw) {
+    (void)velocity, (void)acceleration;
+    setPositionTarget(position, yaw);
+  }
   virtual AirframeBattery battery() const = 0;
 };
 

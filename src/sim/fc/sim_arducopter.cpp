@@ -254,13 +254,19 @@ std::uint8_t SimArduCopter::doSetInterval(std::uint32_t msgid, float interval_us
 void SimArduCopter::onTarget(const mav::SetPositionTargetLocalNed& t) {
   if (t.target_system != cfg_.sysid || t.coordinate_frame != mav::mav_frame::kLocalNed) return;
   if (mode_ != mav::copter_mode::kGuided || landed_ != MavLandedState::kInAir) return;
-  if ((t.type_mask & 0x7) != 0) return;  // only position set-points are modelled
-  if (!std::isfinite(t.x) || !std::isfinite(t.y) || !std::isfinite(t.z)) return;
-  const core::Vec3 enu = core::nedToEnu(core::Vec3(t.x, t.y, t.z));
+  // Position set-points, with velocity and acceleration feed-forward when their bits are clear
+  // (a force instead of an acceleration is not modelled: ignored, as ArduCopter does).
+  namespace tm = mav::type_mask;
+  if ((t.type_mask & tm::kIgnorePosition) != 0) return;
+  const core::Vec3 ned(t.x, t.y, t.z), vel(t.vx, t.vy, t.vz), acc(t.afx, t.afy, t.afz);
+  const bool use_vel = (t.type_mask & tm::kIgnoreVelocity) == 0;
+  const bool use_acc = (t.type_mask & (tm::kIgnoreAccel | tm::kForce)) == 0;
+  if (!ned.allFinite() || (use_vel && !vel.allFinite()) || (use_acc && !acc.allFinite())) return;
   std::optional<double> yaw;
-  if (!(t.type_mask & mav::type_mask::kIgnoreYaw) && std::isfinite(t.yaw))
-    yaw = core::yawNedToEnu(t.yaw);
-  guided_target_ = GuidedTarget{enu, yaw};
+  if (!(t.type_mask & tm::kIgnoreYaw) && std::isfinite(t.yaw)) yaw = core::yawNedToEnu(t.yaw);
+  guided_target_ =
+      GuidedTarget{core::nedToEnu(ned), yaw, use_vel ? core::nedToEnu(vel) : core::Vec3::Zero(),
+                   use_acc ? core::nedToEnu(acc) : core::Vec3::Zero(), clock_.nowNs()};
   commandTarget(true);
   mav::PositionTargetLocalNed echo;
   static_cast<mav::LocalTarget&>(echo) = t;

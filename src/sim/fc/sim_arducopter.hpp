@@ -118,6 +118,8 @@ class SimArduCopter {
   struct GuidedTarget {
     core::Vec3 position;  ///< ENU, in the estimate's frame
     std::optional<double> yaw;
+    core::Vec3 velocity = core::Vec3::Zero(), acceleration = core::Vec3::Zero();  ///< feed-forward
+    std::int64_t received_ns = 0;
   };
   std::optional<GuidedTarget> guided_target_;
   core::Vec3 applied_offset_ = core::Vec3::Zero();  ///< truth - estimate last commanded

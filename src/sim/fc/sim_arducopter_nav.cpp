@@ -73,7 +73,17 @@ void SimArduCopter::commandTarget(bool force) {
     return;
   std::optional<double> yaw;
   if (guided_target_->yaw) yaw = core::wrapAngle(*guided_target_->yaw + yaw_off);
-  airframe_.setPositionTarget(guided_target_->position + off, yaw);
+  const GuidedTarget& g = *guided_target_;
+  if (g.velocity.isZero() && g.acceleration.isZero()) {
+    airframe_.setPositionTarget(g.position + off, yaw);
+  } else {
+    // A re-send (the estimate's offset moved) carries the target as the autopilot has moved it
+    // on since it arrived, so the airframe's copy, integrated from when it takes effect, agrees.
+    const double dt = 1e-9 * static_cast<double>(clock_.nowNs() - g.received_ns);
+    airframe_.setTrajectoryTarget(
+        g.position + g.velocity * dt + 0.5 * g.acceleration * dt * dt + off,
+        g.velocity + g.acceleration * dt, g.acceleration, yaw);
+  }
   applied_offset_ = off;
   applied_yaw_offset_ = yaw_off;
 }

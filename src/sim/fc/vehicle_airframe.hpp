@@ -20,6 +20,10 @@ class VehicleAirframe final : public Airframe {
   void setPositionTarget(const core::Vec3& position, std::optional<double> yaw) override {
     vehicle_.setPositionTarget(position, yaw);
   }
+  void setTrajectoryTarget(const core::Vec3& position, const core::Vec3& velocity,
+                           const core::Vec3& acceleration, std::optional<double> yaw) override {
+    vehicle_.setTrajectoryTarget(position, velocity, acceleration, yaw);
+  }
   AirframeBattery battery() const override;
 
  private:
