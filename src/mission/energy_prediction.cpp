@@ -28,13 +28,15 @@ control::TrajectoryLimits flightTrajectoryLimits(const robot::AirLimits& air,
   return l;
 }
 
-double EnergyPredictor::routeTime(const std::vector<core::Vec3>& route) const {
+double EnergyPredictor::routeTime(const std::vector<core::Vec3>& route,
+                                  bool precise_arrival) const {
   if (params_.flight_follower == FlightFollower::kTrajectory) {
     if (route.empty()) return params_.fc_latency_s;
     const control::FlightTrajectory traj(route,
                                          flightTrajectoryLimits(energy_.profile().air, params_),
                                          params_.trajectory_corner_deviation_m);
-    return traj.duration() + params_.fc_latency_s + params_.precise_arrival_settle_s;
+    return traj.duration() + params_.fc_latency_s +
+           (precise_arrival ? params_.precise_arrival_settle_s : 0.0);
   }
   // The first carrot waits for the vehicle to react; the carrot then moves at its speed, and
   // the vehicle arrives one latency after the carrot stops.
@@ -44,23 +46,26 @@ double EnergyPredictor::routeTime(const std::vector<core::Vec3>& route) const {
   return t;
 }
 
-double EnergyPredictor::flightTime(double altitude, const std::vector<core::Vec3>& route) const {
+double EnergyPredictor::flightTime(double altitude, const std::vector<core::Vec3>& route,
+                                   bool precise_arrival) const {
   const auto& air = energy_.profile().air;
   // Take-off: the command's latency, then the climb at the climb rate.
   double t = params_.fc_latency_s + altitude / air.climb_rate;
-  t += routeTime(route);
+  t += routeTime(route, precise_arrival);
   // LAND: latency, then the hand-over height at LAND_SPEED.
   t += params_.fc_latency_s + params_.land_handover_height_m / params_.land_speed_mps;
   return t;
 }
 
-double EnergyPredictor::flightJ(double altitude, const std::vector<core::Vec3>& route) const {
+double EnergyPredictor::flightJ(double altitude, const std::vector<core::Vec3>& route,
+                                bool precise_arrival) const {
   const auto& p = energy_.profile();
   double climb = altitude;
   for (std::size_t i = 1; i < route.size(); ++i)
     climb += route[i].z() - route[i - 1].z();
   climb -= params_.land_handover_height_m;  // net height change of the whole flight
-  const double e = energy_.hoverPowerW() * flightTime(altitude, route) + p.mass * p.gravity * climb;
+  const double e = energy_.hoverPowerW() * flightTime(altitude, route, precise_arrival) +
+                   p.mass * p.gravity * climb;
   return std::max(0.0, e);
 }
 

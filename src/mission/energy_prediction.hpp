@@ -35,12 +35,15 @@ class EnergyPredictor {
   /// Seconds from the first set-point along `route` until the vehicle holds its end: the
   /// trajectory's duration plus one latency and the settling allowance (trajectory follower),
   /// or the carrot's walk plus two latencies.
-  double routeTime(const std::vector<core::Vec3>& route) const;
+  /// `precise_arrival`: the hand-over waits for precise_arrival_xy_m (a landing spot with little
+  /// room), which the settling allowance is for.
+  double routeTime(const std::vector<core::Vec3>& route, bool precise_arrival) const;
   /// Seconds airborne for: take-off by `altitude`, the set-points along `route` (from the
   /// take-off point to the LAND hand-over point), then LAND from the hand-over height.
-  double flightTime(double altitude, const std::vector<core::Vec3>& route) const;
+  double flightTime(double altitude, const std::vector<core::Vec3>& route,
+                    bool precise_arrival) const;
   /// Energy of that flight: P_f x time + m g (net climb), clamped at >= 0 like C_f.
-  double flightJ(double altitude, const std::vector<core::Vec3>& route) const;
+  double flightJ(double altitude, const std::vector<core::Vec3>& route, bool precise_arrival) const;
 
  private:
   const robot::EnergyModel& energy_;

@@ -165,6 +165,10 @@ class Executive {
   void tickHolding();
   /// (Re)starts following carrot_path_ from its first point: the trajectory or the carrot.
   void startFollowing();
+  /// Room (m) the airframe has around the vertical descent to `spot`, below `top_z`, beyond its
+  /// circumscribed radius: the horizontal gap to the nearest known occupied voxel (not the
+  /// ground), capped at arrival_xy_m + 0.1.
+  double landingSlack(const core::Vec3& spot, double top_z) const;
   /// Progress along the path (carrot_s_), then the set-point for now.
   void advanceSetpoint();
   void sendSetpoint();
@@ -233,6 +237,7 @@ class Executive {
   double carrot_s_ = 0.0, carrot_length_ = 0.0;
   double carrot_last_s_ = 0.0;
   control::FlightTrajectory traj_;  ///< FlightFollower::kTrajectory: over carrot_path_
+  double arrival_xy_ = 0.2, arrival_speed_ = 0.25;  ///< the LAND hand-over tolerances in use
   double traj_start_ = 0.0;
   bool land_sent_ = false;
   double hold_until_ = 0.0;

@@ -80,10 +80,33 @@ void Executive::tickTakingOff() {
   if ((carrot_path_.back() - handover).norm() > 1e-3) carrot_path_.push_back(handover);
   startFollowing();
   reports_[goal_index_].predicted_air_j +=
-      predictor_.flightJ(leg.takeoff_altitude, {carrot_path_.begin(), carrot_path_.end()});
+      predictor_.flightJ(leg.takeoff_altitude, {carrot_path_.begin(), carrot_path_.end()},
+                         arrival_xy_ < params_.arrival_xy_m);
   transition(State::kFlying, "reached take-off altitude");
-  deadline_ = motionDeadline(predictor_.routeTime(carrot_path_));
+  deadline_ = motionDeadline(predictor_.routeTime(carrot_path_, true));
   sendSetpoint();
+}
+
+double Executive::landingSlack(const core::Vec3& spot, double top_z) const {
+  // Occupied voxels (the ground excepted) around the descent column from the spot up to top_z:
+  // the horizontal gap from the column's axis to the nearest voxel face, less the airframe's
+  // circumscribed radius (any yaw).
+  const auto& tree = ctx_.maps->occupancy.tree();
+  const double reach = profile_.uas.circumscribedRadius() + params_.arrival_xy_m + 0.1;
+  const double floor = ctx_.maps->occupancy.resolution();
+  const octomap::point3d lo(float(spot.x() - reach - floor), float(spot.y() - reach - floor),
+                            float(spot.z() + floor));
+  const octomap::point3d hi(float(spot.x() + reach + floor), float(spot.y() + reach + floor),
+                            float(top_z));
+  double gap = reach;
+  for (auto it = tree.begin_leafs_bbx(lo, hi), end = tree.end_leafs_bbx(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    const double h = 0.5 * it.getSize();
+    const double dx = std::max(0.0, std::abs(it.getX() - spot.x()) - h);
+    const double dy = std::max(0.0, std::abs(it.getY() - spot.y()) - h);
+    gap = std::min(gap, std::hypot(dx, dy));
+  }
+  return gap - profile_.uas.circumscribedRadius();
 }
 
 void Executive::startFollowing() {
@@ -92,7 +115,16 @@ void Executive::startFollowing() {
     carrot_length_ += (carrot_path_[i] - carrot_path_[i - 1]).norm();
   carrot_s_ = 0.0;
   carrot_last_s_ = now();
+  arrival_xy_ = params_.arrival_xy_m;
+  arrival_speed_ = params_.arrival_speed_mps;
   if (params_.flight_follower == FlightFollower::kTrajectory) {
+    // Precision where the landing spot needs it: the LAND hand-over waits for the sway to settle
+    // within precise_arrival_xy_m when the airframe has less room than arrival_xy_m there.
+    const core::Vec3& spot = legs_[leg_index_].target;
+    if (landingSlack(spot, carrot_path_.back().z()) < params_.arrival_xy_m + 0.05) {  // + sway
+      arrival_xy_ = params_.precise_arrival_xy_m;
+      arrival_speed_ = params_.precise_arrival_speed_mps;
+    }
     traj_ = control::FlightTrajectory(carrot_path_, flightTrajectoryLimits(profile_.air, params_),
                                       params_.trajectory_corner_deviation_m);
     traj_start_ = now();
@@ -240,7 +272,7 @@ bool Executive::rerouteOverObstacle(double top_z) {
   }
   carrot_path_ = path;
   startFollowing();
-  deadline_ = std::max(deadline_, motionDeadline(predictor_.routeTime(carrot_path_)));
+  deadline_ = std::max(deadline_, motionDeadline(predictor_.routeTime(carrot_path_, true)));
   return true;
 }
 
@@ -273,10 +305,8 @@ void Executive::tickFlying() {
       now() - traj_start_ < traj_.duration() + params_.fc_latency_s)
     return;
   const core::Vec3 err = *pos - carrot_path_.back();
-  const bool precise = params_.flight_follower == FlightFollower::kTrajectory;
-  if (err.head<2>().norm() > (precise ? params_.precise_arrival_xy_m : params_.arrival_xy_m) ||
-      std::abs(err.z()) > params_.arrival_z_m ||
-      vel.norm() > (precise ? params_.precise_arrival_speed_mps : params_.arrival_speed_mps))
+  if (err.head<2>().norm() > arrival_xy_ || std::abs(err.z()) > params_.arrival_z_m ||
+      vel.norm() > arrival_speed_)
     return;
   cmd_ = ctx_.fc->land();
   land_sent_ = true;

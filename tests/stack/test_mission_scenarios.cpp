@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <map>
+
 #include "mission_worlds.hpp"
 #include "stack/sim_runner.hpp"
 
@@ -31,6 +34,26 @@ TEST_P(EveryScenario, BothPoliciesReachEveryGoalWithoutCollisions) {
     // Every transition is logged with a reason.
     for (const auto& t : r.transitions)
       EXPECT_FALSE(t.reason.empty()) << what;
+  }
+}
+
+// The trajectory follower (the default): the flight within 5 cm RMS of its path, and every
+// landing within 6 cm of its planned spot; within 3 cm where the spot has little room (every
+// landing in cast_arena is beside its walls). Measured on ground truth (stack::FlightTracking).
+TEST_P(EveryScenario, FlightsLandWhereTheyWerePlannedAndFollowTheirPath) {
+  stack::MissionWorld world(world::loadBuiltinScenario(GetParam()));
+  for (auto policy : {mission::Policy::kGroundFirst, mission::Policy::kEnergyOptimal}) {
+    stack::RunOptions opt;
+    opt.policy = policy;
+    const auto r = stack::runSimMission(world, opt);
+    const std::string what = GetParam() + " / " + r.policy;
+    const auto& f = r.flight;
+    for (double e : f.landing_errors_m)
+      EXPECT_LE(e, GetParam() == "cast_arena" ? 0.03 : 0.06) << what;
+    if (f.path_samples > 0) {
+      EXPECT_LE(f.rms_path_deviation_m, 0.05) << what;
+      EXPECT_LE(f.max_path_deviation_m, 0.15) << what;
+    }
   }
 }
 
@@ -131,6 +154,47 @@ TEST(StraightFlight, WithoutTheRoofTheSameFlightGoesIn) {
   sc.world = world::World(sc.world.bounds(), 0.0, solids);
   stack::MissionWorld open(sc);
   groundFirstFlight(open);
+}
+
+}  // namespace
+
+namespace {
+
+// The two flight followers side by side on the scenarios with flights, same simulator and plan:
+// the figures #19 asks to be shown, not claimed.
+TEST(FlightFollower, TheTrajectoryTracksAndLandsCloserThanTheCarrot) {
+  std::printf("%-10s %-14s %-10s %8s %8s %8s %8s %8s %9s\n", "scenario", "policy", "follower",
+              "rms m", "max m", "land m", "fly s", "energy J", "pred err%");
+  for (const char* name : {"cast_arena", "platform"}) {
+    stack::MissionWorld world(world::loadBuiltinScenario(name));
+    for (auto policy : {mission::Policy::kGroundFirst, mission::Policy::kEnergyOptimal}) {
+      std::map<mission::FlightFollower, stack::RunResult> runs;
+      for (auto follower :
+           {mission::FlightFollower::kCarrot, mission::FlightFollower::kTrajectory}) {
+        stack::RunOptions opt;
+        opt.policy = policy;
+        opt.executive.flight_follower = follower;
+        const auto r = stack::runSimMission(world, opt);
+        ASSERT_EQ(r.outcome, "success") << name;
+        double flying = 0.0;
+        for (std::size_t i = 0; i + 1 < r.transitions.size(); ++i)
+          if (r.transitions[i].to == mission::State::kFlying)
+            flying += r.transitions[i + 1].time_s - r.transitions[i].time_s;
+        std::printf("%-10s %-14s %-10s %8.3f %8.3f %8.3f %8.1f %8.0f %9.1f\n", name,
+                    r.policy.c_str(), std::string(mission::flightFollowerName(follower)).c_str(),
+                    r.flight.rms_path_deviation_m, r.flight.max_path_deviation_m,
+                    r.flight.maxLandingError(), flying, r.measuredTotal(),
+                    100.0 * (r.predictedTotal() - r.measuredTotal()) / r.measuredTotal());
+        runs.emplace(follower, r);
+      }
+      const auto& carrot = runs.at(mission::FlightFollower::kCarrot).flight;
+      const auto& traj = runs.at(mission::FlightFollower::kTrajectory).flight;
+      EXPECT_LT(traj.rms_path_deviation_m, 0.6 * carrot.rms_path_deviation_m) << name;
+      EXPECT_LT(traj.max_path_deviation_m, carrot.max_path_deviation_m) << name;
+      EXPECT_LT(traj.takeoff_overshoot_m, carrot.takeoff_overshoot_m) << name;
+      EXPECT_LE(traj.maxLandingError(), std::max(0.03, 0.6 * carrot.maxLandingError())) << name;
+    }
+  }
 }
 
 }  // namespace
