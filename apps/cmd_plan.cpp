@@ -74,9 +74,12 @@ nlohmann::json paperPolicy(const world::Scenario& sc, const mapping::ScenarioMap
   const double energy =
       e.transitionCost(robot::LocomotionMode::kGround, robot::LocomotionMode::kAir) +
       e.flyingEdgeCost(from, up) + e.flyingEdgeCost(up, over) + e.flyingEdgeCost(over, to);
-  // The whole flight, not the level leg alone: the climb from the hand-over height above the
-  // take-off point and the descent to it above the target too (a roof over the target).
-  const double hop = mission::ExecutiveParams{}.land_handover_height_m;
+  // The whole flight, not the level leg alone: the climb from above the take-off point and the
+  // descent to above the target too (a roof over the target). From the roadmap's take-off
+  // height, where the UAS sphere (with its clearance margin) is clear of the surface it stands
+  // on, and at least the executive's LAND hand-over height.
+  const double hop = std::max(mission::ExecutiveParams{}.land_handover_height_m,
+                              planning::takeoffHeight(mm.context()));
   const auto& air = *mm.context().air;
   const bool climb = air.motionValid(from + core::Vec3(0, 0, hop), up);
   const bool level = air.motionValid(up, over);

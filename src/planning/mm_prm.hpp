@@ -35,6 +35,11 @@ struct MmPrmParams {
   bool lazy_edges = false;
   /// Memory the edge lists may take (estimated before they are built: RoadmapBudgetError).
   std::size_t memory_budget_bytes = std::size_t{4} << 30;
+  /// Air clearance beyond the UAS's bounding sphere (which covers any yaw): the executive's
+  /// tracking budget — its flights stay within 0.03-0.044 m RMS and about 0.06 m of the path
+  /// after the take-off, its corners within 0.03 m, its landings beside walls within 0.03 m
+  /// (planning/README.md, "Air clearance budget").
+  double air_clearance_margin_m = 0.05;
 };
 
 /// A roadmap that would not fit its memory budget; names the figures and what to change.

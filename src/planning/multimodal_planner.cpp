@@ -60,7 +60,8 @@ RoadmapFingerprint fingerprintOf(const world::Scenario& sc, const mapping::Scena
     << energy.flyingEdgeCost({0, 0, 2}, {0, 0, 1});
   f.robot = r.value();
   Fnv q;
-  q << p.ground_nodes << p.air_nodes << p.radius << p.seed << p.min_air_height << p.max_air_height;
+  q << p.ground_nodes << p.air_nodes << p.radius << p.seed << p.min_air_height << p.max_air_height
+    << p.air_clearance_margin_m;
   f.params = q.value();
   return f;
 }
@@ -70,7 +71,8 @@ MultiModalPlanner::MultiModalPlanner(const world::Scenario& scenario,
                                      const mapping::ScenarioMaps& maps, const MmPrmParams& params)
     : energy_(scenario.robot),
       ground_(maps.costmap, surfacesOf(maps)),
-      air_(fieldOf(maps), scenario.robot.uas.circumscribedRadius()),
+      air_(fieldOf(maps),
+           scenario.robot.uas.boundingSphereRadius() + params.air_clearance_margin_m),
       params_(params),
       fingerprint_(fingerprintOf(scenario, maps, energy_, params)) {
   ctx_.ground = &ground_;

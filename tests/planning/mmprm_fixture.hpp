@@ -23,8 +23,10 @@ struct MmPrmWorld {
       : sc(std::move(scenario)), maps(mapping::buildScenarioMaps(sc)) {
     energy = std::make_unique<robot::EnergyModel>(sc.robot);
     ground = std::make_unique<planning::GroundMotionValidator>(maps.costmap, *maps.surfaces);
-    air = std::make_unique<planning::AirMotionValidator>(*maps.distance_field,
-                                                         sc.robot.uas.circumscribedRadius());
+    // The radius MultiModalPlanner uses: the bounding sphere and the tracking margin.
+    air = std::make_unique<planning::AirMotionValidator>(
+        *maps.distance_field,
+        sc.robot.uas.boundingSphereRadius() + planning::MmPrmParams{}.air_clearance_margin_m);
     ctx.ground = ground.get();
     ctx.air = air.get();
     ctx.energy = energy.get();
