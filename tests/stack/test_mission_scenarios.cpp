@@ -34,19 +34,9 @@ TEST_P(EveryScenario, BothPoliciesReachEveryGoalWithoutCollisions) {
     // Every transition is logged with a reason.
     for (const auto& t : r.transitions)
       EXPECT_FALSE(t.reason.empty()) << what;
-  }
-}
-
-// The trajectory follower (the default): the flight within 5 cm RMS of its path, and every
-// landing within 6 cm of its planned spot; within 3 cm where the spot has little room (every
-// landing in cast_arena is beside its walls). Measured on ground truth (stack::FlightTracking).
-TEST_P(EveryScenario, FlightsLandWhereTheyWerePlannedAndFollowTheirPath) {
-  stack::MissionWorld world(world::loadBuiltinScenario(GetParam()));
-  for (auto policy : {mission::Policy::kGroundFirst, mission::Policy::kEnergyOptimal}) {
-    stack::RunOptions opt;
-    opt.policy = policy;
-    const auto r = stack::runSimMission(world, opt);
-    const std::string what = GetParam() + " / " + r.policy;
+    // The trajectory follower (the default), on ground truth (stack::FlightTracking): the flight
+    // within 5 cm RMS of its path; every landing within 6 cm of its planned spot, within 3 cm
+    // where the spot has little room (every landing in cast_arena is beside its walls).
     const auto& f = r.flight;
     for (double e : f.landing_errors_m)
       EXPECT_LE(e, GetParam() == "cast_arena" ? 0.03 : 0.06) << what;

@@ -63,6 +63,7 @@ void SimArduCopter::update() {
     parser_.parse({buf.data(), n}, [this](const mav::Message& m) { handle(m); });
   updateLandedState();
   updateEkfHealth();
+  stopStaleMovingTarget();
   commandTarget(false);
 
   const std::int64_t now = clock_.nowNs();

@@ -43,6 +43,9 @@ struct SimFcConfig {
   /// FS_EKF_ACTION = 1: in the air without a position estimate for `ekf_failsafe_s`, LAND.
   bool ekf_failsafe_land = true;
   double ekf_failsafe_s = 1.0;
+  /// GUID_TIMEOUT: a target with velocity / acceleration stops (held where it has moved on to)
+  /// this long after the last set-point received.
+  double guided_timeout_s = 3.0;
 };
 
 /// Fault injection for tests.
@@ -81,6 +84,8 @@ class SimArduCopter {
   std::uint8_t doLand();
   std::uint8_t doSetInterval(std::uint32_t msgid, float interval_us);
   void onTarget(const drivers::mavlink::SetPositionTargetLocalNed& t);
+  /// GUID_TIMEOUT for a moving target (SimFcConfig::guided_timeout_s).
+  void stopStaleMovingTarget();
   void ack(std::uint16_t command, std::uint8_t result);
   void statusText(std::uint8_t severity, const std::string& text);
   bool sendStream(std::uint32_t msgid);

@@ -62,6 +62,19 @@ void SimArduCopter::updateEkfHealth() {
   }
 }
 
+void SimArduCopter::stopStaleMovingTarget() {
+  if (!guided_target_) return;
+  GuidedTarget& g = *guided_target_;
+  if (g.velocity.isZero() && g.acceleration.isZero()) return;
+  const double dt = 1e-9 * static_cast<double>(clock_.nowNs() - g.received_ns);
+  if (dt <= cfg_.guided_timeout_s) return;
+  // ModeGuided's timeout: hold where the target has moved on to.
+  g.position += g.velocity * dt + 0.5 * g.acceleration * dt * dt;
+  g.velocity.setZero();
+  g.acceleration.setZero();
+  commandTarget(true);
+}
+
 void SimArduCopter::commandTarget(bool force) {
   if (!guided_target_ || mode_ != mav::copter_mode::kGuided || landed_ != MavLandedState::kInAir)
     return;

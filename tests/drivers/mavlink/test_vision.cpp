@@ -340,3 +340,32 @@ TEST(VisionFusion, FusionOffIgnoresVision) {
   EXPECT_TRUE(rig.fc->estimate().healthy);
   EXPECT_TRUE(rig.client->state().position);
 }
+
+// A position + velocity set-point (type_mask 0x0C00) over the real link: the simulated autopilot
+// moves the target on with its velocity between set-points, also across an estimate shift (its
+// re-sent target is the moved-on one, not the one received), and stops it GUID_TIMEOUT after
+// the last set-point.
+TEST(VisionFusion, AMovingTargetMovesOnAcrossAnEstimateShiftAndStopsAfterTheTimeout) {
+  static_assert(drivers::mavlink::type_mask::kPosVelAccel == 0x0C00);
+  static_assert(drivers::mavlink::type_mask::kPosVelAccelYaw == 0x0800);
+  FusionRig rig(fusionOn());
+  rig.launch();
+  if (HasFatalFailure()) return;
+  rig.hold({0.0, 0.0, 1.5}, 10.0);
+  robot::GuidedSetpoint sp;
+  sp.position = {0.0, 0.0, 1.5};
+  sp.velocity = {0.3, 0.0, 0.0};
+  rig.client->followSetpoint(sp);  // once, then nothing
+  rig.runUntil([] { return false; }, 2.0);
+  rig.vision_offset = core::Vec3(0.0, 0.2, 0.0);  // the estimate shifts sideways: a re-send
+  rig.runUntil([] { return false; }, 1.5);
+  // 3.5 s after the set-point, 2.5 s after it took effect: about 0.75 m on (the estimate's x).
+  ASSERT_TRUE(rig.client->state().position);
+  const double moving = rig.client->state().position->x();
+  EXPECT_GT(moving, 0.5);
+  rig.runUntil([] { return false; }, 8.0);
+  // Stopped 3 s after it took effect: 0.9 m on, and still.
+  const double stopped = rig.client->state().position->x();
+  EXPECT_NEAR(stopped, 0.9, 0.15) << "moving " << moving;
+  EXPECT_LT(rig.client->state().velocity.norm(), 0.05);
+}
