@@ -11,7 +11,23 @@
 
 namespace morphnav::stack {
 
+/// One flight, from the first set-point to the touchdown.
+struct FlightRecord {
+  double start_s = 0.0;  ///< the flying state entered
+  double max_path_deviation_m = 0.0, rms_path_deviation_m = 0.0;
+  int path_samples = 0;
+  double takeoff_overshoot_m = 0.0;
+  /// Past the hand-over point along the final approach once within 5 cm of it (overshoot at the
+  /// end of the flight path), m; 0 when it never came back from beyond.
+  double end_overshoot_m = 0.0;
+  /// Peak to peak of the height and the heading from within 5 cm of the hand-over point until
+  /// LAND is sent (the hold after settling), m and rad.
+  double hold_z_pp_m = 0.0, hold_yaw_pp_rad = 0.0;
+  std::optional<double> landing_error_m;  ///< x-y, touchdown to the planned spot
+};
+
 struct FlightTracking {
+  std::vector<FlightRecord> flights;
   int samples = 0;  ///< airborne samples (one per executive tick)
   /// Distance of the true position from the flight path the set-points follow, from one command
   /// latency after the flight's first set-point (before that the autopilot still flies its own
@@ -45,8 +61,10 @@ class FlightTrackingMeter {
  private:
   FlightTracking out_;
   bool was_airborne_ = false;
-  double sum_sq_ = 0.0;
+  double sum_sq_ = 0.0, flight_sum_sq_ = 0.0;
   std::optional<double> flying_since_;
+  bool holding_ = false;  // within 5 cm of the hand-over point, LAND not yet sent
+  double z_min_ = 0.0, z_max_ = 0.0, yaw_min_ = 0.0, yaw_max_ = 0.0;
 };
 
 /// The horizontal gap (m, 1 cm resolution, at most `cap`) between an oriented box and the

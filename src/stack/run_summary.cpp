@@ -23,7 +23,19 @@ nlohmann::json modeEnergyJson(double ground, double air, double transition) {
 }
 
 nlohmann::json flightTrackingJson(const FlightTracking& f) {
-  return {{"samples", f.samples},
+  nlohmann::json flights = nlohmann::json::array();
+  for (const auto& r : f.flights)
+    flights.push_back({{"start_s", r.start_s},
+                       {"max_path_deviation_m", r.max_path_deviation_m},
+                       {"rms_path_deviation_m", r.rms_path_deviation_m},
+                       {"takeoff_overshoot_m", r.takeoff_overshoot_m},
+                       {"end_overshoot_m", r.end_overshoot_m},
+                       {"hold_z_pp_m", r.hold_z_pp_m},
+                       {"hold_yaw_pp_rad", r.hold_yaw_pp_rad},
+                       {"landing_error_m", r.landing_error_m ? nlohmann::json(*r.landing_error_m)
+                                                             : nlohmann::json()}});
+  return {{"flights", flights},
+          {"samples", f.samples},
           {"max_path_deviation_m", f.max_path_deviation_m},
           {"rms_path_deviation_m", f.rms_path_deviation_m},
           {"path_samples", f.path_samples},

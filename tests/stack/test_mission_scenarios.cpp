@@ -44,6 +44,15 @@ TEST_P(EveryScenario, BothPoliciesReachEveryGoalWithoutCollisions) {
       EXPECT_LE(f.rms_path_deviation_m, 0.05) << what;
       EXPECT_LE(f.max_path_deviation_m, 0.15) << what;
     }
+    // Per flight: no overshoot past the hand-over point beyond 5 cm, and the hold before LAND
+    // within +-2 cm in height and +-1 degree in heading.
+    for (const auto& fl : f.flights) {
+      EXPECT_LE(fl.end_overshoot_m, 0.05) << what;
+      EXPECT_LE(fl.hold_z_pp_m, 0.04) << what;
+      EXPECT_LE(fl.hold_yaw_pp_rad, 2.0 * 0.01745) << what;
+      EXPECT_TRUE(fl.landing_error_m) << what;
+    }
+    EXPECT_EQ(f.flights.size(), f.landing_errors_m.size()) << what;
   }
 }
 
