@@ -167,7 +167,7 @@ class Executive {
   void startFollowing();
   /// Room (m) the airframe has around the vertical descent to `spot`, below `top_z`, beyond its
   /// circumscribed radius: the horizontal gap to the nearest known occupied voxel (not the
-  /// ground), capped at arrival_xy_m + 0.1.
+  /// ground), capped at precise_arrival_room_m + 0.05.
   double landingSlack(const core::Vec3& spot, double top_z) const;
   /// Progress along the path (carrot_s_), then the set-point for now.
   void advanceSetpoint();

@@ -92,7 +92,7 @@ double Executive::landingSlack(const core::Vec3& spot, double top_z) const {
   // the horizontal gap from the column's axis to the nearest voxel face, less the airframe's
   // circumscribed radius (any yaw).
   const auto& tree = ctx_.maps->occupancy.tree();
-  const double reach = profile_.uas.circumscribedRadius() + params_.arrival_xy_m + 0.1;
+  const double reach = profile_.uas.circumscribedRadius() + params_.precise_arrival_room_m + 0.05;
   const double floor = ctx_.maps->occupancy.resolution();
   const octomap::point3d lo(float(spot.x() - reach - floor), float(spot.y() - reach - floor),
                             float(spot.z() + floor));
@@ -119,9 +119,9 @@ void Executive::startFollowing() {
   arrival_speed_ = params_.arrival_speed_mps;
   if (params_.flight_follower == FlightFollower::kTrajectory) {
     // Precision where the landing spot needs it: the LAND hand-over waits for the sway to settle
-    // within precise_arrival_xy_m when the airframe has less room than arrival_xy_m there.
+    // within precise_arrival_xy_m when the airframe has little room there.
     const core::Vec3& spot = legs_[leg_index_].target;
-    if (landingSlack(spot, carrot_path_.back().z()) < params_.arrival_xy_m + 0.05) {  // + sway
+    if (landingSlack(spot, carrot_path_.back().z()) < params_.precise_arrival_room_m) {
       arrival_xy_ = params_.precise_arrival_xy_m;
       arrival_speed_ = params_.precise_arrival_speed_mps;
     }
@@ -271,6 +271,8 @@ bool Executive::rerouteOverObstacle(double top_z) {
     path.push_back(w);
   }
   carrot_path_ = path;
+  // A new trajectory from rest where the vehicle is: the autopilot's shaping takes up the
+  // difference (jerk-limited), as it did for the carrot's jump.
   startFollowing();
   deadline_ = std::max(deadline_, motionDeadline(predictor_.routeTime(carrot_path_, true)));
   return true;

@@ -82,8 +82,13 @@ struct ExecutiveParams {
   double fc_pose_delay_s = 0.3;
   double fc_velocity_delay_s = 0.1;
   double fc_attitude_lag_s = 0.15;
-  /// Trajectory follower: LAND is sent once the autopilot holds the hand-over point this close
-  /// horizontally and this still (the carrot follower uses arrival_xy_m, arrival_speed_mps).
+  /// Trajectory follower: where the landing spot leaves the airframe less than
+  /// precise_arrival_room_m of room (Executive::landingSlack: known occupied voxels around the
+  /// descent column, beyond the circumscribed radius), LAND is sent only once the autopilot holds
+  /// the hand-over point this close horizontally and this still; elsewhere arrival_xy_m and
+  /// arrival_speed_mps hold (the carrot follower always uses those). The room covers the relaxed
+  /// tolerance and the autopilot's sway (a few cm).
+  double precise_arrival_room_m = 0.25;
   double precise_arrival_xy_m = 0.03;
   double precise_arrival_speed_mps = 0.05;
   /// What the energy prediction allows for that: the mean time, after the trajectory's last
