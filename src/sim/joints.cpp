@@ -86,6 +86,7 @@ void JointSystem::step(double dt) {
       targets_[i] = morph_start_[i] + s * (goal[i] - morph_start_[i]);
   }
   // Servos follow their targets at the rate limit.
+  const double spread_before = spread();
   const double max_step = params_.servo_rate_limit_rps * dt;
   int moving = 0;
   for (int i = 0; i < robot::kJointCount; ++i) {
@@ -99,6 +100,10 @@ void JointSystem::step(double dt) {
     const double p = *morph_target_ == robot::LocomotionMode::kAir ? in.servo_power_to_uas_w
                                                                    : in.servo_power_to_ugv_w;
     power_w_ = servos * p;
+  } else if (const double ds = spread() - spread_before; std::abs(ds) > 1e-9) {
+    // The legs spreading or folding (the MCU's morph ramp): a morph, with every servo working
+    // as the profile's C_t assumes, at the power of its direction.
+    power_w_ = servos * (ds > 0.0 ? in.servo_power_to_uas_w : in.servo_power_to_ugv_w);
   } else {
     const int held = std::max(0, servos - moving);
     power_w_ = moving * in.servo_power_to_uas_w + held * in.joint_hold_power_w;

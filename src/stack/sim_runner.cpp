@@ -145,7 +145,7 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
   drivers::SerialPort port(pty.slavePath(), 115200);
   drivers::mcu::McuBaseController base(port, clock,
                                        drivers::mcu::McuLinkConfig::fromProfile(sc.robot));
-  sim::mcu::SimulatedMcu mcu(hal, clock, mcu_line);
+  sim::mcu::SimulatedMcu mcu(hal, clock, mcu_line, sim::mcu::firmwareConfigFor(sc.robot));
 
   SimPoseLocalization truth(sim, opt.localization_sigma_m, opt.seed);
   std::optional<SlamLocalization> slam_loc;

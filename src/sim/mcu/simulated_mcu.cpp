@@ -72,4 +72,14 @@ void SimulatedMcu::update() {
   core_.tick();
 }
 
+fw::McuConfig firmwareConfigFor(const robot::RobotProfile& profile) {
+  fw::McuConfig c;
+  const auto ms = [](double s) { return static_cast<std::uint32_t>(std::lround(s * 1000.0)); };
+  c.morph_time_ms[static_cast<int>(fw::Configuration::kUgv)] =
+      ms(profile.power_inputs.morph_time_to_ugv_s);
+  c.morph_time_ms[static_cast<int>(fw::Configuration::kUas)] =
+      ms(profile.power_inputs.morph_time_to_uas_s);
+  return c;
+}
+
 }  // namespace morphnav::sim::mcu

@@ -9,6 +9,7 @@
 #include "core/clock.hpp"
 #include "drivers/mcu/firmware/mcu_core.hpp"
 #include "drivers/transport/byte_stream.hpp"
+#include "robot/robot_profile.hpp"
 #include "sim/mcu/sim_base_hardware.hpp"
 
 namespace morphnav::sim::mcu {
@@ -37,6 +38,10 @@ class SimMcuHardware final : public drivers::mcu::McuHardware {
   robot::WheelSpeeds wheel_cmd_{};  // the sim takes all four at once
   std::uint64_t bytes_tx_ = 0;
 };
+
+/// The firmware configuration of the robot: the morph sequencer ramps the joints over the
+/// profile's morph times (so a morph draws what the energy model's C_t assumes).
+drivers::mcu::McuConfig firmwareConfigFor(const robot::RobotProfile& profile);
 
 class SimulatedMcu {
  public:

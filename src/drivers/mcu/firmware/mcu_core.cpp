@@ -119,9 +119,26 @@ void McuCore::onMorph(const MorphCommandMsg& m, uint32_t now) {
   }
   stopWheels();
   for (int j = 0; j < kJoints; ++j)
-    hw_.setJointTarget(j, cfg_.pose[target][j]);
+    morph_from_[j] = hw_.jointAngle(j);
   morph_state_ = MorphState::kMorphing;
   morph_start_ms_ = now;
+  rampMorph(now);
+}
+
+void McuCore::rampMorph(uint32_t now) {
+  const auto target = static_cast<uint8_t>(morph_target_);
+  const uint32_t span = cfg_.morph_time_ms[target];
+  const uint32_t elapsed = now - morph_start_ms_;
+  for (int j = 0; j < kJoints; ++j) {
+    const int32_t from = morph_from_[j], to = cfg_.pose[target][j];
+    // Integer interpolation (no floating point on the Due): from + (to - from) * e / span.
+    const int32_t t = span == 0 || elapsed >= span
+                          ? to
+                          : from + static_cast<int32_t>((static_cast<int64_t>(to - from) *
+                                                         static_cast<int64_t>(elapsed)) /
+                                                        static_cast<int64_t>(span));
+    hw_.setJointTarget(j, static_cast<int16_t>(t));
+  }
 }
 
 void McuCore::stopWheels() {
@@ -151,6 +168,7 @@ void McuCore::tick() {
   }
   if (morph_state_ == MorphState::kMorphing) {
     const auto target = static_cast<uint8_t>(morph_target_);
+    rampMorph(now);
     if (atPose(target)) {
       configuration_ = morph_target_;
       morph_state_ = MorphState::kIdle;

@@ -15,6 +15,11 @@ struct McuConfig {
   uint32_t heartbeat_period_ms = kHeartbeatPeriodMs;
   uint32_t host_silent_ms = kHostSilentMs;
   uint32_t morph_timeout_ms = 10000;
+  /// Time over which the morph sequencer moves the joints to each configuration's pose
+  /// (index = Configuration value): the targets are ramped linearly from where the joints are,
+  /// so a morph takes the robot profile's morph time. 0: every target at once (the servos then
+  /// move at their own rate).
+  uint32_t morph_time_ms[3] = {0, 0, 0};
   int16_t morph_tolerance = 200;    ///< 0.1 mrad: a joint within 0.02 rad of its pose is there
   int16_t max_wheel_speed = 30000;  ///< mrad/s; commands are clamped to +-this
   int16_t joint_min[kJoints] = {-31416, -31416, -31416, -31416, -31416, -31416, -31416, -31416};
@@ -86,6 +91,9 @@ class McuCore {
   MorphResult last_done_ = MorphResult::kAccepted;
   bool done_sent_ = false;
   uint32_t morph_start_ms_ = 0;
+  int16_t morph_from_[kJoints] = {};  ///< joint angles when the running morph started
+  /// The ramped targets of the running morph at `now`.
+  void rampMorph(uint32_t now);
 };
 
 }  // namespace morphnav::drivers::mcu
