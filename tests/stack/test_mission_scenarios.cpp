@@ -34,6 +34,14 @@ TEST_P(EveryScenario, BothPoliciesReachEveryGoalWithoutCollisions) {
     // Every transition is logged with a reason.
     for (const auto& t : r.transitions)
       EXPECT_FALSE(t.reason.empty()) << what;
+    // The planner's energy against the simulated battery: within 5 % in total, and the morphs
+    // (the MCU ramps the joints over the profile's morph time, at the model's servo power).
+    EXPECT_NEAR(r.predictedTotal(), r.measuredTotal(), 0.05 * r.measuredTotal()) << what;
+    if (r.morphs > 0) {
+      EXPECT_NEAR(r.measured_transition_j, r.predicted_transition_j,
+                  0.05 * r.predicted_transition_j)
+          << what;
+    }
     // The trajectory follower (the default), on ground truth (stack::FlightTracking): the flight
     // within 5 cm RMS of its path; every landing within 6 cm of its planned spot, within 3 cm
     // where the spot has little room (every landing in cast_arena is beside its walls).

@@ -257,3 +257,41 @@ TEST_F(Firmware, RejectsGarbageAndCountsHostSequenceGaps) {
   EXPECT_EQ(core.rxRejected(), 4u);
   EXPECT_TRUE(core.wheelsStopped());
 }
+
+// With a morph time configured (the robot's, McuConfig::morph_time_ms), the sequencer ramps the
+// joint targets linearly from where the joints are to the pose: exact integer interpolation,
+// the pose at the end, and done only once the joints are there.
+TEST(FirmwareMorphRamp, TargetsMoveLinearlyOverTheMorphTime) {
+  FakeHardware hw;
+  McuConfig cfg;
+  cfg.morph_time_ms[static_cast<int>(Configuration::kUas)] = 3000;
+  McuCore core(hw, cfg);
+  core.begin();
+  std::uint8_t seq = 0;
+  const auto f = frameOf(MorphCommandMsg{1, Configuration::kUas}, seq++);
+  core.receive(f.data(), f.size());
+  EXPECT_EQ(core.morphState(), MorphState::kMorphing);
+  EXPECT_EQ(hw.target[0], 0);  // t = 0: where the joints are
+  const auto at = [&](std::uint32_t ms) {
+    while (hw.now_ms < ms) {
+      ++hw.now_ms;
+      hw.settleJoints();  // ideal servos: the joints follow the ramp
+      core.tick();
+    }
+  };
+  at(1000);
+  EXPECT_EQ(hw.target[0], 15708 / 3);   // 5236: a third of pi/2 after a third of the time
+  EXPECT_EQ(hw.target[2], -15708 / 3);  // right legs the other way
+  EXPECT_EQ(hw.target[1], 0);           // swing joints stay
+  at(1500);
+  EXPECT_EQ(hw.target[0], 7854);
+  EXPECT_EQ(core.morphState(), MorphState::kMorphing);
+  at(2990);
+  // Within the 0.02 rad tolerance of the pose since 2962 ms, but the ramp has not ended.
+  EXPECT_GT(hw.target[0], 15708 - 200);
+  EXPECT_EQ(core.morphState(), MorphState::kMorphing);
+  at(3001);
+  EXPECT_EQ(hw.target[0], 15708);
+  EXPECT_EQ(core.morphState(), MorphState::kIdle);
+  EXPECT_EQ(core.configuration(), Configuration::kUas);
+}

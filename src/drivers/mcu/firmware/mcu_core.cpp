@@ -169,7 +169,8 @@ void McuCore::tick() {
   if (morph_state_ == MorphState::kMorphing) {
     const auto target = static_cast<uint8_t>(morph_target_);
     rampMorph(now);
-    if (atPose(target)) {
+    // Done when the ramp has ended (its last targets are the pose) and the joints are there.
+    if (now - morph_start_ms_ >= cfg_.morph_time_ms[target] && atPose(target)) {
       configuration_ = morph_target_;
       morph_state_ = MorphState::kIdle;
       sendMorphDone(MorphResult::kAccepted);
