@@ -103,9 +103,9 @@ DwaLocalPlanner::Score DwaLocalPlanner::scoreRollout(const mapping::Costmap2D& m
   Score s;
   std::uint8_t max_cost = 0;
   for (const auto& p : poses) {
-    const FootprintCost fc = footprint_.check(map, p, params_.allow_unknown);
-    if (fc.collision) return s;
-    max_cost = std::max(max_cost, fc.center_cost);
+    std::uint8_t c = 0;
+    if (blocked(map, p, &c)) return s;
+    max_cost = std::max(max_cost, c);
   }
   // The robot must also be able to stop on the same arc after the horizon; otherwise the next
   // cycle's window may hold no safe command at all (a dead end DWA drove into).
@@ -128,6 +128,14 @@ DwaLocalPlanner::Score DwaLocalPlanner::scoreRollout(const mapping::Costmap2D& m
   return s;
 }
 
+bool DwaLocalPlanner::blocked(const mapping::Costmap2D& map, const core::Pose2& p,
+                              std::uint8_t* center_cost) const {
+  const FootprintCost fc = footprint_.check(map, p, params_.allow_unknown);
+  if (center_cost) *center_cost = fc.center_cost;
+  if (fc.collision) return true;
+  return unseen_near_ && footprint_.entersUnseen(map, p, standing_.xy());
+}
+
 bool DwaLocalPlanner::stoppingArcClear(const mapping::Costmap2D& map, const core::Pose2& from,
                                        const Twist2& twist) const {
   if (twist.v <= 0.0) return true;
@@ -141,7 +149,7 @@ bool DwaLocalPlanner::stoppingArcClear(const mapping::Costmap2D& map, const core
     p.x += ds * std::cos(p.yaw);
     p.y += ds * std::sin(p.yaw);
     p.yaw = core::wrapAngle(p.yaw + curvature * ds);
-    if (footprint_.check(map, p, params_.allow_unknown).collision) return false;
+    if (blocked(map, p)) return false;
   }
   return true;
 }
@@ -151,9 +159,21 @@ bool DwaLocalPlanner::rotationIsSafe(const mapping::Costmap2D& map, const core::
   for (int k = 1; k <= 6; ++k) {
     core::Pose2 p = pose;
     p.yaw = core::wrapAngle(pose.yaw + dir * 0.1 * k);
-    if (footprint_.check(map, p, params_.allow_unknown).collision) return false;
+    if (blocked(map, p)) return false;
   }
   return true;
+}
+
+double DwaLocalPlanner::aimHeadingError(const core::Pose2& pose, std::size_t begin) const {
+  // The aim is half way (in path points) to the local goal at lookahead_m along the path.
+  std::size_t end = std::min(begin, path_.size() - 1);
+  double along = 0.0;
+  while (end + 1 < path_.size() && along < params_.lookahead_m) {
+    along += (path_[end + 1] - path_[end]).norm();
+    ++end;
+  }
+  const core::Vec2 aim = path_[std::min(end, begin + std::max<std::size_t>(1, (end - begin) / 2))];
+  return core::angleDiff(std::atan2(aim.y() - pose.y, aim.x() - pose.x), pose.yaw);
 }
 
 LocalPlanResult DwaLocalPlanner::recover(const mapping::Costmap2D& map, const core::Pose2& pose,
@@ -161,13 +181,22 @@ LocalPlanResult DwaLocalPlanner::recover(const mapping::Costmap2D& map, const co
   (void)current;
   LocalPlanResult r;
   r.status = LocalPlanStatus::kRecovering;
+  // Held back by cells it has not seen: first turn where it stands towards the path, to look.
+  if (unseen_near_) {
+    const double err = aimHeadingError(pose, progress_);
+    const double dir = err > 0 ? 1.0 : -1.0;
+    if (std::abs(err) > params_.look_turn_angle && rotationIsSafe(map, pose, dir)) {
+      r.cmd = {0.0, dir * 0.5 * limits_.max_yaw_rate};
+      return r;
+    }
+  }
   // Back up slowly when the space behind is free, otherwise turn where it is safe.
   const Twist2 back{-std::min(0.1, std::max(limits_.max_reverse_speed, 0.0)), 0.0};
   if (back.v < 0.0) {
     rollout(pose, back, scratch_);
     bool ok = true;
     for (const auto& p : scratch_)
-      ok = ok && !footprint_.check(map, p, params_.allow_unknown).collision;
+      ok = ok && !blocked(map, p);
     if (ok) {
       r.cmd = back;
       r.best_rollout = scratch_;
@@ -185,12 +214,39 @@ LocalPlanResult DwaLocalPlanner::recover(const mapping::Costmap2D& map, const co
   return r;
 }
 
+bool DwaLocalPlanner::turnInPlace(const mapping::Costmap2D& map, const core::Pose2& pose,
+                                  const Twist2& current, double dir, LocalPlanResult& r) {
+  if (!rotationIsSafe(map, pose, dir)) return false;
+  const double dt = params_.control_period;
+  r.status = LocalPlanStatus::kRotatingInPlace;
+  r.cmd.v = std::max(0.0, current.v - limits_.max_accel * dt);
+  r.cmd.w = std::clamp(current.w + dir * limits_.max_yaw_accel * dt, -limits_.max_yaw_rate,
+                       limits_.max_yaw_rate);
+  if (dir * r.cmd.w < 0.0) r.cmd.w = 0.0;
+  // While it slows down the robot still moves: take the turn only if that arc is clear.
+  rollout(pose, r.cmd, scratch_);
+  for (const auto& p : scratch_) {
+    if (blocked(map, p)) {
+      r = {};
+      return false;
+    }
+  }
+  r.best_rollout = scratch_;
+  return true;
+}
+
 LocalPlanResult DwaLocalPlanner::computeVelocity(const mapping::Costmap2D& map,
                                                  const core::Pose2& pose, const Twist2& current,
                                                  double now_s) {
   LocalPlanResult r;
   if (path_.empty()) return r;
   const core::Vec2 xy = pose.xy();
+  standing_ = pose;
+  // Rollouts (and the stopping arcs after them) stay within this of the robot.
+  const double reach = limits_.max_speed * (params_.sim_time +
+                                            limits_.max_speed / std::max(limits_.max_accel, 1e-3)) +
+                       footprint_.reach() + map.resolution();
+  unseen_near_ = params_.refuse_unseen && FootprintChecker::unseenWithin(map, xy, reach);
   if ((xy - path_.back()).norm() <= params_.xy_goal_tolerance) {
     r.status = LocalPlanStatus::kGoalReached;
     return r;
@@ -232,28 +288,10 @@ LocalPlanResult DwaLocalPlanner::computeVelocity(const mapping::Costmap2D& map,
 
   // Rotate in place when the path leaves at a large angle.
   const double dt = params_.control_period;
-  const core::Vec2 aim = path_[std::min(end, begin + std::max<std::size_t>(1, (end - begin) / 2))];
-  const double heading_error =
-      core::angleDiff(std::atan2(aim.y() - xy.y(), aim.x() - xy.x()), pose.yaw);
+  const double heading_error = aimHeadingError(pose, begin);
   if (std::abs(heading_error) > params_.rotate_in_place_angle &&
-      rotationIsSafe(map, pose, heading_error > 0 ? 1.0 : -1.0)) {
-    const double dir = heading_error > 0 ? 1.0 : -1.0;
-    r.status = LocalPlanStatus::kRotatingInPlace;
-    r.cmd.v = std::max(0.0, current.v - limits_.max_accel * dt);
-    r.cmd.w = std::clamp(current.w + dir * limits_.max_yaw_accel * dt, -limits_.max_yaw_rate,
-                         limits_.max_yaw_rate);
-    if (dir * r.cmd.w < 0.0) r.cmd.w = 0.0;
-    // While it slows down the robot still moves: take the turn only if that arc is clear.
-    rollout(pose, r.cmd, scratch_);
-    bool clear = true;
-    for (const auto& p : scratch_) {
-      clear = clear && !footprint_.check(map, p, params_.allow_unknown).collision;
-    }
-    if (clear) {
-      r.best_rollout = scratch_;
-      return r;
-    }
-    r = {};
+      turnInPlace(map, pose, current, heading_error > 0 ? 1.0 : -1.0, r)) {
+    return r;
   }
 
   // Dynamic window.
@@ -281,6 +319,13 @@ LocalPlanResult DwaLocalPlanner::computeVelocity(const mapping::Costmap2D& map,
     }
   }
   if (r.valid_samples == 0) {
+    // Held back by cells it has not seen: turn towards the path where it stands, to look.
+    LocalPlanResult turn;
+    if (unseen_near_ && std::abs(heading_error) > params_.look_turn_angle &&
+        turnInPlace(map, pose, current, heading_error > 0 ? 1.0 : -1.0, turn)) {
+      turn.total_samples = r.total_samples;
+      return turn;
+    }
     // Brake along the current arc (reachable within one period, checked clear when chosen).
     r.status = LocalPlanStatus::kNoValidCommand;
     const double v = std::max(0.0, current.v - limits_.max_accel * dt);

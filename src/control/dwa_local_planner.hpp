@@ -36,6 +36,19 @@ struct DwaParams {
   double stuck_timeout_s = 6.0;  ///< no progress for this long -> recovery
   double recovery_time_s = 1.5;
   bool allow_unknown = false;
+  /// Keep the footprint off cells the map's observation layer marks unseen (never seen free,
+  /// never stood on; a live map's Costmap2D::unseen), except what it sweeps turning where it
+  /// stands: a wall the camera has not seen (below its minimum range, beside it) cannot be
+  /// driven into. Off by default: a forward camera at the body's front never sees the cells
+  /// just ahead of the front corners, so after a landing (ground around never seen) the robot
+  /// could not move off (cast_arena, both policies, full stack: timeout at the last goal). No
+  /// effect on maps without the layer. Costs a footprint walk per rollout pose while an unseen
+  /// cell is within the rollouts' reach.
+  bool refuse_unseen = false;
+  /// rad: when every rollout is held back by unseen cells (or it is stuck beside them), heading
+  /// errors above this turn the robot where it stands, so that the camera looks where the path
+  /// goes.
+  double look_turn_angle = 0.15;
 };
 
 class DwaLocalPlanner final : public LocalPlanner {
@@ -61,8 +74,16 @@ class DwaLocalPlanner final : public LocalPlanner {
                      const core::Vec2& local_goal) const;
   double distanceToPath(const core::Vec2& p, std::size_t begin, std::size_t end) const;
   std::size_t updateProgress(const core::Vec2& p);
+  /// Footprint collision at `p`, including the unseen rule; `center_cost` gets the centre's cost.
+  bool blocked(const mapping::Costmap2D& map, const core::Pose2& p,
+               std::uint8_t* center_cost = nullptr) const;
   bool stoppingArcClear(const mapping::Costmap2D& map, const core::Pose2& from,
                         const Twist2& twist) const;
+  /// Heading error (rad) to the point the robot aims at, from path index `begin`.
+  double aimHeadingError(const core::Pose2& pose, std::size_t begin) const;
+  /// A turn in place towards `dir` into `r`, when the turn (and the arc while it slows) is clear.
+  bool turnInPlace(const mapping::Costmap2D& map, const core::Pose2& pose, const Twist2& current,
+                   double dir, LocalPlanResult& r);
   bool rotationIsSafe(const mapping::Costmap2D& map, const core::Pose2& pose, double dir) const;
   LocalPlanResult recover(const mapping::Costmap2D& map, const core::Pose2& pose,
                           const Twist2& current, double now_s);
@@ -80,6 +101,9 @@ class DwaLocalPlanner final : public LocalPlanner {
   double last_progress_s_ = 0.0;
   std::optional<double> recovery_until_s_;
   std::vector<core::Pose2> scratch_;
+  // This cycle's pose, and whether an unseen cell is within the rollouts' reach of it.
+  core::Pose2 standing_;
+  bool unseen_near_ = false;
 };
 
 }  // namespace morphnav::control

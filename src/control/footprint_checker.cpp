@@ -42,6 +42,12 @@ FootprintChecker::FootprintChecker(const robot::BoxSize& footprint, double resol
     for (const auto& [dx, dy] : cells)
       reach_cells_ = std::max({reach_cells_, std::abs(dx), std::abs(dy)});
   }
+  const int side = 2 * reach_cells_ + 1;
+  turn_cells_.assign(std::size_t(side) * side, 0);
+  for (const auto& cells : cells_) {
+    for (const auto& [dx, dy] : cells)
+      turn_cells_[std::size_t(dy + reach_cells_) * side + (dx + reach_cells_)] = 1;
+  }
   if (inflation) {
     // Inflation measures cell-centre distances, so a lethal footprint cell at offset (dx, dy)
     // gives the centre cell at least the cost at hypot(dx, dy) * resolution.
@@ -77,10 +83,7 @@ FootprintCost FootprintChecker::check(const mapping::Costmap2D& map, const core:
   const bool inside = mx >= reach_cells_ && my >= reach_cells_ && mx < map.sizeX() - reach_cells_ &&
                       my < map.sizeY() - reach_cells_;
   if (inside && circumscribed_cost_ > 0 && out.center_cost < circumscribed_cost_) return out;
-  double yaw = std::fmod(pose.yaw, 2.0 * core::kPi);
-  if (yaw < 0) yaw += 2.0 * core::kPi;
-  const int bin = static_cast<int>(std::lround(yaw / (2.0 * core::kPi) * kHeadings)) % kHeadings;
-  for (const auto& [dx, dy] : cells_[bin]) {
+  for (const auto& [dx, dy] : cells_[headingBin(pose.yaw)]) {
     const int qx = mx + dx, qy = my + dy;
     if (!map.inBounds(qx, qy)) {
       out.collision = true;
@@ -92,6 +95,50 @@ FootprintCost FootprintChecker::check(const mapping::Costmap2D& map, const core:
     }
   }
   return out;
+}
+
+int FootprintChecker::headingBin(double yaw) const {
+  yaw = std::fmod(yaw, 2.0 * core::kPi);
+  if (yaw < 0) yaw += 2.0 * core::kPi;
+  return static_cast<int>(std::lround(yaw / (2.0 * core::kPi) * kHeadings)) % kHeadings;
+}
+
+bool FootprintChecker::entersUnseen(const mapping::Costmap2D& map, const core::Pose2& pose,
+                                    const core::Vec2& standing) const {
+  if (!map.tracksUnseen()) return false;
+  int mx = 0, my = 0, sx = 0, sy = 0;
+  if (!map.worldToMap(pose.x, pose.y, mx, my)) return false;  // check() calls that a collision
+  const bool standing_in = map.worldToMap(standing.x(), standing.y(), sx, sy);
+  const int side = 2 * reach_cells_ + 1;
+  for (const auto& [dx, dy] : cells_[headingBin(pose.yaw)]) {
+    const int qx = mx + dx, qy = my + dy;
+    if (!map.inBounds(qx, qy) || !map.unseen(qx, qy)) continue;
+    const int ox = qx - sx, oy = qy - sy;
+    if (standing_in && std::abs(ox) <= reach_cells_ && std::abs(oy) <= reach_cells_ &&
+        turn_cells_[std::size_t(oy + reach_cells_) * side + (ox + reach_cells_)]) {
+      continue;
+    }
+    return true;
+  }
+  return false;
+}
+
+bool FootprintChecker::unseenWithin(const mapping::Costmap2D& map, const core::Vec2& at,
+                                    double radius) {
+  if (!map.tracksUnseen()) return false;
+  const double res = map.resolution();
+  const int x0 = std::max(0, int(std::floor((at.x() - radius - map.origin().x()) / res)));
+  const int y0 = std::max(0, int(std::floor((at.y() - radius - map.origin().y()) / res)));
+  const int x1 =
+      std::min(map.sizeX() - 1, int(std::floor((at.x() + radius - map.origin().x()) / res)));
+  const int y1 =
+      std::min(map.sizeY() - 1, int(std::floor((at.y() + radius - map.origin().y()) / res)));
+  for (int j = y0; j <= y1; ++j) {
+    for (int i = x0; i <= x1; ++i) {
+      if (map.unseen(i, j)) return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace morphnav::control

@@ -38,17 +38,35 @@ class FootprintChecker {
 
   FootprintCost check(const mapping::Costmap2D& map, const core::Pose2& pose,
                       bool allow_unknown = false) const;
+  /// True when the footprint at `pose` covers a cell the map's observation layer marks unseen
+  /// (Costmap2D::unseen) that no heading's footprint at the centre cell of `standing` (the
+  /// robot's position now) covers: the body may move on only where the robot has seen free
+  /// space or stood. The cells it sweeps turning where it stands are exempt, so that it can
+  /// turn to look (after a landing, at its start) — a turn in place is checked against known
+  /// obstacles only; moving within its centre cell changes no footprint cell either, so it
+  /// cannot creep on. False when the map has no such layer. Walks the whole footprint (no
+  /// centre-cell shortcut: unseen cells are not inflated).
+  bool entersUnseen(const mapping::Costmap2D& map, const core::Pose2& pose,
+                    const core::Vec2& standing) const;
+  /// Whether any unseen cell lies within `radius` m of `at` (a square window): when none does,
+  /// a local planner whose rollouts stay inside that radius can skip entersUnseen.
+  static bool unseenWithin(const mapping::Costmap2D& map, const core::Vec2& at, double radius);
   /// Centre-cell costs below this cannot have a lethal cell under the footprint (0: no shortcut).
   std::uint8_t safeCostBelow() const { return circumscribed_cost_; }
+  /// Farthest reach (m) of a footprint cell from the centre cell.
+  double reach() const { return (reach_cells_ + 1) * resolution_; }
 
  private:
   static constexpr int kHeadings = 72;
+  int headingBin(double yaw) const;
   robot::BoxSize footprint_;
   double resolution_;
   std::uint8_t circumscribed_cost_;
   int reach_cells_ = 0;  ///< largest |dx| or |dy| of any footprint cell
   // Offsets (dx, dy) of footprint cells around the centre cell, per heading bin.
   std::vector<std::vector<std::pair<int, int>>> cells_;
+  // Offsets covered by the footprint at any heading: (dy + reach) * (2 reach + 1) + dx + reach.
+  std::vector<std::uint8_t> turn_cells_;
 };
 
 /// Cost of the costmap_2d inflation function at distance d (inscribed radius r_i, decay k).

@@ -56,6 +56,15 @@ class Costmap2D {
   /// Sets every cell to `c` (elevations untouched).
   void fill(std::uint8_t c);
 
+  /// Observation layer (a live map's; empty otherwise): true where the cell was never observed,
+  /// i.e. it has no occupied run, no free voxel in its driving band and was never driven over.
+  /// Its cost says nothing about this (unknown is drivable at a cost for planning); a local
+  /// planner that refuses to put the footprint on such cells reads it here.
+  bool tracksUnseen() const { return !unseen_.empty(); }
+  bool unseen(int mx, int my) const { return !unseen_.empty() && unseen_[index(mx, my)] != 0; }
+  void enableUnseenLayer() { unseen_.assign(costs_.size(), 1); }
+  void setUnseen(int mx, int my, bool u) { unseen_[index(mx, my)] = u ? 1 : 0; }
+
  private:
   int size_x_ = 0;
   int size_y_ = 0;
@@ -63,6 +72,7 @@ class Costmap2D {
   core::Vec2 origin_ = core::Vec2::Zero();
   std::vector<std::uint8_t> costs_;
   std::vector<float> elevation_;
+  std::vector<std::uint8_t> unseen_;
 };
 
 }  // namespace morphnav::mapping

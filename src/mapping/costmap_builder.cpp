@@ -49,6 +49,16 @@ CostmapBuilder::CostmapBuilder(const core::Aabb& area, double ground_height,
   if (!(params.distance_max > 0.0)) {
     throw std::invalid_argument("CostmapBuilder: distance_max must be > 0 (m)");
   }
+  if (params.track_unseen &&
+      !(params.unseen_shadow >= 0.0 && params.unseen_shadow <= params.distance_max &&
+        params.distance_max > params.inflation_radius)) {
+    throw std::invalid_argument(
+        "CostmapBuilder: with track_unseen, unseen_shadow must be in [0, distance_max] and "
+        "distance_max above the inflation radius (m)");
+  }
+  if (params.track_unseen && params.unseen_cost >= kInscribedInflatedObstacle) {
+    throw std::invalid_argument("CostmapBuilder: unseen_cost must be 0..252");
+  }
   if (params.unknown_cost == kInscribedInflatedObstacle || params.unknown_cost == kLethalObstacle) {
     throw std::invalid_argument(
         "CostmapBuilder: unknown_cost must be 0..252 (drivable at that cost) or 255 (unknown)");
@@ -65,6 +75,11 @@ CostmapBuilder::CostmapBuilder(const core::Aabb& area, double ground_height,
   lethal_.assign(costmap_.cellCount(), 0);
   suspect_.assign(costmap_.cellCount(), 0);
   distance_.assign(costmap_.cellCount(), edt::kInf);
+  if (params.track_unseen) {
+    costmap_.enableUnseenLayer();
+    traversed_.assign(costmap_.cellCount(), 0);
+    band_free_.assign(costmap_.cellCount(), 0);
+  }
 }
 
 CostmapBuilder::Window CostmapBuilder::clampWindow(int x0, int y0, int x1, int y1) const {
@@ -153,6 +168,91 @@ void CostmapBuilder::project(const OccupancyMap& map, const Window& w) {
       raw_[idx] = hit ? kRawLethal : kRawFree;
     }
   }
+  if (params_.track_unseen) scanBandFree(map, w);
+}
+
+std::uint8_t CostmapBuilder::baseCost(std::size_t idx, double d) const {
+  std::uint8_t c = inflationCost(d, params_);
+  if (raw_[idx] == kRawUnknown && d > 0.0)
+    c = unknownDrivable() ? std::max(c, params_.unknown_cost) : kNoInformation;
+  return c;
+}
+
+void CostmapBuilder::scanBandFree(const OccupancyMap& map, const Window& w) {
+  if (w.x0 > w.x1 || w.y0 > w.y1) return;
+  const double res = costmap_.resolution();
+  const core::Vec2& o = costmap_.origin();
+  for (int j = w.y0; j <= w.y1; ++j) {
+    for (int i = w.x0; i <= w.x1; ++i)
+      band_free_[costmap_.index(i, j)] = 0;
+  }
+  // Unknown columns are assumed at the ground height: their band is the one over it.
+  const double z_lo = ground_height_ + params_.band_min, z_hi = ground_height_ + params_.band_max;
+  const auto& tree = map.tree();
+  const octomap::point3d lo(float(o.x() + w.x0 * res + 1e-4), float(o.y() + w.y0 * res + 1e-4),
+                            float(z_lo));
+  const octomap::point3d hi(float(o.x() + (w.x1 + 1) * res - 1e-4),
+                            float(o.y() + (w.y1 + 1) * res - 1e-4), float(z_hi));
+  for (auto it = tree.begin_leafs_bbx(lo, hi), end = tree.end_leafs_bbx(); it != end; ++it) {
+    if (tree.isNodeOccupied(*it)) continue;
+    const double h = 0.5 * it.getSize(), cx = it.getX(), cy = it.getY();
+    const int i0 = std::max(w.x0, int(std::ceil((cx - h - o.x()) / res - 0.5 - 1e-6)));
+    const int i1 = std::min(w.x1, int(std::ceil((cx + h - o.x()) / res - 0.5 - 1e-6)) - 1);
+    const int j0 = std::max(w.y0, int(std::ceil((cy - h - o.y()) / res - 0.5 - 1e-6)));
+    const int j1 = std::min(w.y1, int(std::ceil((cy + h - o.y()) / res - 0.5 - 1e-6)) - 1);
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i)
+        band_free_[costmap_.index(i, j)] = 1;
+    }
+  }
+}
+
+void CostmapBuilder::observe(const Window& w) {
+  for (int j = w.y0; j <= w.y1; ++j) {
+    for (int i = w.x0; i <= w.x1; ++i) {
+      const std::size_t idx = costmap_.index(i, j);
+      setUnseenCell(i, j,
+                    raw_[idx] == kRawUnknown && traversed_[idx] == 0 && band_free_[idx] == 0 &&
+                        distance_[idx] < float(params_.unseen_shadow));
+    }
+  }
+}
+
+void CostmapBuilder::setUnseenCell(int i, int j, bool unseen) {
+  costmap_.setUnseen(i, j, unseen);
+  // The cost the projection and inflation gave it (distance_ saturates beyond the inflation
+  // radius, where the cost is 0 either way), raised where unseen.
+  const std::size_t idx = costmap_.index(i, j);
+  std::uint8_t c = baseCost(idx, distance_[idx]);
+  if (unseen && c < kInscribedInflatedObstacle) c = std::max(c, params_.unseen_cost);
+  costmap_.data()[idx] = c;
+}
+
+bool CostmapBuilder::markTraversed(const core::Pose2& pose, const robot::BoxSize& footprint,
+                                   double shrink) {
+  if (!params_.track_unseen) return false;
+  const double hl = 0.5 * footprint.length - shrink, hw = 0.5 * footprint.width - shrink;
+  if (!(hl > 0.0 && hw > 0.0) || !std::isfinite(pose.x) || !std::isfinite(pose.y) ||
+      !std::isfinite(pose.yaw)) {
+    return false;
+  }
+  bool changed = false;
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  const double reach = std::hypot(hl, hw);
+  const core::Aabb box{{pose.x - reach, pose.y - reach, 0.0},
+                       {pose.x + reach, pose.y + reach, 0.0}};
+  const Window w = windowOf(box, 0.0);
+  for (int j = w.y0; j <= w.y1; ++j) {
+    for (int i = w.x0; i <= w.x1; ++i) {
+      const core::Vec2 p = costmap_.mapToWorld(i, j) - pose.xy();
+      if (std::abs(c * p.x() + s * p.y()) > hl || std::abs(-s * p.x() + c * p.y()) > hw) continue;
+      std::uint8_t& t = traversed_[costmap_.index(i, j)];
+      changed = changed || t == 0;
+      t = 1;
+      setUnseenCell(i, j, false);
+    }
+  }
+  return changed;
 }
 
 void CostmapBuilder::applySteps(const Window& w) {
@@ -232,8 +332,10 @@ void CostmapBuilder::inflate(const Window& write) {
       for (int i = src.x0; i <= src.x1; ++i) {
         const std::size_t idx = costmap_.index(i, j);
         const float v = d2[std::size_t(j - e.y0) * ex + (i - e.x0)];
+        // A column the robot stood on is no unseen wall.
+        const bool stood = !traversed_.empty() && traversed_[idx] != 0;
         suspect_[idx] = raw_[idx] == kRawUnknown && lethal_[idx] == 0 && v != edt::kInf &&
-                        std::sqrt(v) <= lim + 1e-4f;
+                        std::sqrt(v) <= lim + 1e-4f && !stood;
       }
     }
   }
@@ -246,10 +348,7 @@ void CostmapBuilder::inflate(const Window& write) {
       const double d = v == edt::kInf ? edt::kInf : std::sqrt(double(v)) * res;
       const std::size_t idx = costmap_.index(i, j);
       distance_[idx] = float(std::min(d, params_.distance_max));
-      std::uint8_t c = inflationCost(d, params_);
-      if (raw_[idx] == kRawUnknown && d > 0.0)
-        c = unknownDrivable() ? std::max(c, params_.unknown_cost) : kNoInformation;
-      costmap_.data()[idx] = c;
+      costmap_.data()[idx] = baseCost(idx, d);
     }
   }
 }
@@ -259,6 +358,7 @@ void CostmapBuilder::build(const OccupancyMap& map) {
   project(map, all);
   applySteps(all);
   inflate(all);
+  if (params_.track_unseen) observe(all);
 }
 
 void CostmapBuilder::update(const OccupancyMap& map, const core::Aabb& touched) {
@@ -269,7 +369,9 @@ void CostmapBuilder::update(const OccupancyMap& map, const core::Aabb& touched) 
   const Window s = clampWindow(p.x0 - 1, p.y0 - 1, p.x1 + 1, p.y1 + 1);
   applySteps(s);
   const int pad = padCells();
-  inflate(clampWindow(s.x0 - pad, s.y0 - pad, s.x1 + pad, s.y1 + pad));
+  const Window inflated = clampWindow(s.x0 - pad, s.y0 - pad, s.x1 + pad, s.y1 + pad);
+  inflate(inflated);
+  if (params_.track_unseen) observe(inflated);  // obstacle distances changed there
 }
 
 std::size_t CostmapBuilder::lethalCells() const {

@@ -47,6 +47,22 @@ struct CostmapParams {
   /// update() keeps it exact only within the inflation radius of the change; finite: update()
   /// re-inflates far enough that it equals build() everywhere (the live map's setting).
   double distance_max = std::numeric_limits<double>::infinity();
+  /// Keep the costmap's observation layer (Costmap2D::unseen): cells without an occupied run,
+  /// within `unseen_shadow` of a known (or extension) obstacle cell, whose driving band no ray
+  /// has crossed free and that were never driven over; they cost at least `unseen_cost`, and
+  /// `unknown_obstacle_extension` spares cells the robot stood on. A change of free space alone
+  /// then changes costs: update() must be given the box of every change, not only where
+  /// occupancy changed. Costs one pass over the band's leaves of each updated window (the live
+  /// map's setting; the given maps have no unknown).
+  bool track_unseen = false;
+  /// m, at most distance_max (cells nearer than it). Far from anything known the robot may move
+  /// where it has not looked (its start, a turn in the open); near a wall it has seen, only where
+  /// it has seen.
+  double unseen_shadow = 1.0;
+  /// Ground-planning cost of those cells (at least; 0..252): above unknown_cost, so that a
+  /// path rounds a wall end it has only seen from one side wide enough for the camera to see
+  /// round it, where known floor allows, and hugs it only where nothing else goes.
+  std::uint8_t unseen_cost = 200;
 
   /// UGV footprint of the profile and the scenario's mapping block.
   static CostmapParams fromProfile(const robot::RobotProfile& profile,
@@ -80,6 +96,12 @@ class CostmapBuilder {
   /// False where the cell has no occupied run (unknown), whatever cost the policy gives it.
   bool cellKnown(int mx, int my) const { return raw_[costmap_.index(mx, my)] != 2; }
 
+  /// The robot stood here: cells whose centres lie inside `footprint` at `pose`, shrunk by
+  /// `shrink` m on every side (the pose's error), are observed from now on (track_unseen).
+  /// Takes effect at once in costmap() (unseen flags and their costs); the wall extension
+  /// spares them from the next update() over them on. True when a cell was new.
+  bool markTraversed(const core::Pose2& pose, const robot::BoxSize& footprint, double shrink);
+
  private:
   struct Window {
     int x0, y0, x1, y1;  // inclusive cell range
@@ -87,6 +109,10 @@ class CostmapBuilder {
   Window clampWindow(int x0, int y0, int x1, int y1) const;
   Window windowOf(const core::Aabb& box, double pad) const;
   void project(const OccupancyMap& map, const Window& w);
+  void scanBandFree(const OccupancyMap& map, const Window& w);
+  void observe(const Window& w);
+  void setUnseenCell(int i, int j, bool unseen);
+  std::uint8_t baseCost(std::size_t idx, double distance) const;  // projection + inflation
   void applySteps(const Window& w);
   void inflate(const Window& write);
   int padCells() const;  // cells the inflation (and the distance cap, the extension) reach
@@ -101,6 +127,8 @@ class CostmapBuilder {
   std::vector<std::uint8_t> lethal_;
   std::vector<std::uint8_t> suspect_;  // unknown, within unknown_obstacle_extension of lethal_
   std::vector<float> distance_;
+  std::vector<std::uint8_t> traversed_;  // track_unseen: cells the robot has stood on
+  std::vector<std::uint8_t> band_free_;  // track_unseen: a free voxel in the driving band
 };
 
 /// One-shot: build the costmap of `map` over `area`.

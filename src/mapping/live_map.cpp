@@ -54,6 +54,8 @@ void validate(const LiveMapParams& p) {
 CostmapParams withPolicy(CostmapParams c, const LiveMapParams& p) {
   c.unknown_cost = p.unknown_cost;
   c.unknown_obstacle_extension = p.unknown_obstacle_extension;
+  c.track_unseen = p.track_unseen;
+  c.unseen_shadow = p.unseen_shadow;
   // A finite cap keeps obstacleDistance() of incremental updates equal to a full build.
   c.distance_max = std::max(c.inflation_radius, p.distance_max);
   return c;
@@ -414,6 +416,14 @@ LiveMapUpdate LiveMap::integrateDepthFrame(const std::vector<Eigen::Vector3f>& p
   return out;
 }
 
+void LiveMap::markTraversed(const core::Pose2& pose, const robot::BoxSize& footprint,
+                            double shrink) {
+  if (!maps_.costmap.markTraversed(pose, footprint, shrink)) return;
+  const double r = 0.5 * std::hypot(footprint.length, footprint.width);
+  pending_any_.min = pending_any_.min.cwiseMin(core::Vec3(pose.x - r, pose.y - r, 0.0));
+  pending_any_.max = pending_any_.max.cwiseMax(core::Vec3(pose.x + r, pose.y + r, 0.0));
+}
+
 bool LiveMap::hasPendingChanges() const {
   return !isEmpty(pending_any_);
 }
@@ -464,7 +474,9 @@ LiveMapUpdate LiveMap::integrateDepthImage(const DepthFrame& frame, int stride,
 }
 
 void LiveMap::updateLayers(const core::Aabb& occ_box, const core::Aabb& any_box) {
-  if (!isEmpty(occ_box)) {
+  // With the observation layer, free space seen anew changes costs too.
+  const core::Aabb& cost_box = params_.track_unseen ? any_box : occ_box;
+  if (!isEmpty(cost_box)) {
     // Surfaces are a global labelling (a change can merge or split components anywhere), so
     // they are re-extracted, but only when a cell the labelling reads actually changed.
     const Costmap2D& cm = maps_.costmap.costmap();
@@ -476,7 +488,7 @@ void LiveMap::updateLayers(const core::Aabb& occ_box, const core::Aabb& any_box)
       elev_before.assign(cm.elevationData(), cm.elevationData() + n);
       dist_before = maps_.costmap.obstacleDistance();
     }
-    maps_.costmap.update(maps_.occupancy, occ_box);
+    maps_.costmap.update(maps_.occupancy, cost_box);
     if (params_.surfaces) {
       const bool same =
           std::memcmp(cost_before.data(), cm.data(), n) == 0 &&

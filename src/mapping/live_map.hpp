@@ -36,6 +36,14 @@ struct LiveMapParams {
   /// forward camera cannot see (closer than the D455's 0.4 m minimum range, or out of view).
   double unknown_obstacle_extension = 0.3;
   bool unknown_blocks_flight = true;  ///< distance field: unknown voxels count as occupied
+  /// Keep the costmap's observation layer (Costmap2D::unseen, CostmapParams::track_unseen): the
+  /// local planner keeps the footprint off cells never observed. Unknown ground stays
+  /// plannable at `unknown_cost`; only where the body goes next must have been seen free.
+  bool track_unseen = true;
+  /// The observation layer covers unknown cells this close to a known obstacle (m, at most
+  /// distance_max): 1.0 reaches past a 0.8 m shelf end whose face is below the camera's minimum
+  /// range while the robot rounds it, and leaves the open floor (its start) to the planners.
+  double unseen_shadow = 1.0;
   /// Truncation of the distance field, m: an update recomputes the voxels within it of the
   /// change (from sources within twice it). Covers the UAS sphere (0.52 m for the M4) plus
   /// margin; larger values give larger clearance balls but costlier updates. The costmap's
@@ -101,6 +109,12 @@ class LiveMap {
                 double max_range_m);
   /// Same, with the range the frames were inserted with last (default 6 m).
   void reanchor(const std::vector<std::pair<core::Pose3, std::vector<Eigen::Vector3f>>>& keyframes);
+
+  /// The robot stands here (on the ground, `footprint` at `pose`, shrunk by `shrink` m for the
+  /// pose's error): those cells are observed from now on (Nav2's footprint clearing, for the
+  /// observation layer and the wall extension). The unseen flags change at once; new cells
+  /// join the pending region, so the next flushLayers() brings the costs up to date.
+  void markTraversed(const core::Pose2& pose, const robot::BoxSize& footprint, double shrink);
 
   const ScenarioMaps& maps() const { return maps_; }
   const LiveMapParams& params() const { return params_; }

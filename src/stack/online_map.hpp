@@ -37,6 +37,9 @@ struct OnlineMapParams {
   /// corrected poses (thinned to this map's ray density), as RTAB-Map re-assembles its grid
   /// from the optimised graph. Costs about one frame insertion per keyframe.
   bool reanchor_on_loop_closure = true;
+  /// Where the robot stands on the ground its footprint is observed (the observation layer the
+  /// local planner reads), shrunk by this much on every side for the pose's error, m.
+  double standing_shrink_m = 0.05;
 };
 
 struct OnlineMapStats {
@@ -58,6 +61,11 @@ class OnlineMap {
   /// frame's ground-truth camera_pose, unless that is the estimate). Integrates into the
   /// OctoMap only; flushIfDue() updates the layers.
   void addFrame(const sim::RgbdFrame& frame, const core::Pose3& camera_in_map);
+  /// The robot stands on the ground with `footprint` at `base_in_map` (the estimate): its cells
+  /// count as observed from now on (mapping::LiveMap::markTraversed).
+  void robotStandsAt(const core::Pose2& base_in_map, const robot::BoxSize& footprint) {
+    live_.markTraversed(base_in_map, footprint, params_.standing_shrink_m);
+  }
   /// Updates the layers when `now_s` is at least layer_period_s after the last update and
   /// something changed; true when the layers changed (the live map's callback has then run).
   bool flushIfDue(double now_s);

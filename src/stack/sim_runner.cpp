@@ -240,11 +240,25 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
     // Depth into the live map at the camera pose the robot believes (the SLAM's), or at the
     // true one when the pose is ground truth.
     if (online_map) {
+      bool framed = false;
       if (use_slam) {
-        if (auto tf = slam_loc->takeTrackedFrame())
+        if (auto tf = slam_loc->takeTrackedFrame()) {
           online_map->addFrame(tf->frame, tf->camera_pose);
+          framed = true;
+        }
       } else if (auto f = sim.takeFrame()) {
         online_map->addFrame(*f, f->camera_pose);
+        framed = true;
+      }
+      // Disarmed, the robot is on the ground: where its body stands (the UAS's after a landing:
+      // it came down through that column) is free.
+      if (framed && !fc.state().armed) {
+        if (const auto e = loc.latest()) {
+          const core::Pose3& b = e->pose;
+          const bool uas = base.status().configuration == robot::LocomotionMode::kAir;
+          online_map->robotStandsAt({b.position.x(), b.position.y(), b.yaw()},
+                                    uas ? sc.robot.uas : sc.robot.ugv);
+        }
       }
     }
     if (use_camera && sim.camera().framesRendered() > frames_seen) {

@@ -113,3 +113,56 @@ TEST(Dwa, ClosedLoopReachesGoalsInClutterWithoutTouchingObstacles) {
   }
   EXPECT_GE(planned, 10);
 }
+
+// The observation layer of a live map: the footprint may not enter cells never seen free.
+TEST(Dwa, KeepsTheFootprintOffUnseenCellsButMayTurnWhereItStands) {
+  mapping::Costmap2D map(100, 100, 0.05, {0.0, 0.0});
+  map.enableUnseenLayer();
+  for (int y = 0; y < 100; ++y) {
+    for (int x = 0; x < 100; ++x)
+      map.setUnseen(x, y, x >= 60 && x < 64);  // an unseen strip across the way, x = 3.0..3.2
+  }
+  const control::FootprintChecker checker = fastChecker();
+  // entersUnseen: the strip is entered from the front; what the footprint sweeps turning at
+  // the centre cell where the robot stands is exempt, and so is moving within that cell.
+  EXPECT_FALSE(checker.entersUnseen(map, {2.0, 2.5, 0.0}, {2.0, 2.5}));
+  EXPECT_TRUE(checker.entersUnseen(map, {2.7, 2.5, 0.0}, {2.0, 2.5}));
+  EXPECT_FALSE(checker.entersUnseen(map, {2.7, 2.5, 0.0}, {2.7, 2.5}));
+  EXPECT_FALSE(checker.entersUnseen(map, {2.7, 2.5, 1.5}, {2.7, 2.5}));    // turning there
+  EXPECT_FALSE(checker.entersUnseen(map, {2.74, 2.5, 0.0}, {2.71, 2.5}));  // the same cell
+  EXPECT_TRUE(checker.entersUnseen(map, {2.76, 2.5, 0.0}, {2.74, 2.5}));   // the next one
+  EXPECT_TRUE(control::FootprintChecker::unseenWithin(map, {2.0, 2.5}, 1.05));
+  EXPECT_FALSE(control::FootprintChecker::unseenWithin(map, {2.0, 2.5}, 0.9));
+
+  // Closed loop along a path through the strip: with the rule the front stops short of it.
+  const control::FootprintChecker exact(kUgv, 0.05, std::nullopt);
+  for (const bool refuse : {true, false}) {
+    control::DwaParams params;
+    params.refuse_unseen = refuse;
+    control::DwaLocalPlanner dwa(params, limits(), checker);
+    dwa.setPath({{1.0, 2.5}, {4.5, 2.5}});
+    core::Pose2 pose{1.0, 2.5, 0.0};
+    control::Twist2 vel;
+    double front_max = 0.0;
+    for (double t = 0.0; t < 20.0; t += 0.1) {
+      const auto r = dwa.computeVelocity(map, pose, vel, t);
+      if (r.status == control::LocalPlanStatus::kGoalReached) break;
+      vel = r.cmd;
+      std::vector<core::Pose2> step;
+      control::DwaParams one;
+      one.sim_time = one.sim_dt = 0.1;
+      control::DwaLocalPlanner(one, limits(), checker).rollout(pose, vel, step);
+      pose = step.back();
+      front_max = std::max(front_max, pose.x + 0.5 * kUgv.length);
+    }
+    if (refuse) {
+      // Footprint cells are those within half a cell diagonal of the box around the centre
+      // cell: at heading 0 they reach 7 cells ahead of it, so the centre stays in a cell
+      // before 60 - 7 (x < 2.65) and the front before x = 3.0.
+      EXPECT_LT(front_max, 3.0);
+      EXPECT_GT(front_max, 2.85);
+    } else {
+      EXPECT_GT(pose.x, 4.0);  // without the rule the strip is nothing
+    }
+  }
+}

@@ -63,7 +63,13 @@ bool lethalNear(const Costmap2D& cm, int i, int j, const std::function<bool(int,
 void expectSameCostmap(const CostmapBuilder& a, const CostmapBuilder& b) {
   const Costmap2D &ca = a.costmap(), &cb = b.costmap();
   ASSERT_EQ(ca.cellCount(), cb.cellCount());
-  std::size_t cost_diff = 0, elev_diff = 0, dist_diff = 0;
+  ASSERT_EQ(ca.tracksUnseen(), cb.tracksUnseen());
+  std::size_t cost_diff = 0, elev_diff = 0, dist_diff = 0, unseen_diff = 0;
+  for (int y = 0; y < ca.sizeY(); ++y) {
+    for (int x = 0; x < ca.sizeX(); ++x)
+      unseen_diff += ca.unseen(x, y) != cb.unseen(x, y);
+  }
+  EXPECT_EQ(unseen_diff, 0u);
   for (std::size_t i = 0; i < ca.cellCount(); ++i) {
     cost_diff += ca.data()[i] != cb.data()[i];
     elev_diff += std::memcmp(&ca.elevationData()[i], &cb.elevationData()[i], sizeof(float)) != 0;
@@ -318,6 +324,66 @@ TEST(LiveMap, UnknownSpacePolicy) {
         planning::GridAStar(allow).plan(live.maps().costmap.costmap(), {0, 0}, {4, 0}).ok());
     EXPECT_TRUE(live.maps().distance_field->segmentClear({1.5, 0, 0.8}, {2.5, 0, 0.8}, 0.3));
   }
+}
+
+// The observation layer: near a known obstacle, only cells whose driving band a ray crossed free
+// (or the robot stood on) are fit for the body; far from anything known, nothing is marked.
+TEST(LiveMap, ObservationLayerMarksUnseenCellsNearKnownObstacles) {
+  // A box ahead-left of a camera 0.3 m above the floor (inside the 0.05..0.40 m band).
+  const world::Scenario sc = scenarioOf({world::Solid::box({1.1, 0.7, 0.6}, {0.6, 0.6, 1.2})});
+  LiveMap live(sc);
+  const Costmap2D& cm = live.maps().costmap.costmap();
+  ASSERT_TRUE(cm.tracksUnseen());
+  const auto unseen = [&](double x, double y) {
+    int mx, my;
+    EXPECT_TRUE(cm.worldToMap(x, y, mx, my));
+    return cm.unseen(mx, my);
+  };
+  const auto known = [&](double x, double y) {
+    int mx, my;
+    EXPECT_TRUE(cm.worldToMap(x, y, mx, my));
+    return live.maps().costmap.cellKnown(mx, my);
+  };
+  EXPECT_FALSE(unseen(0.2, 0.45));  // nothing known yet: nothing is near a known obstacle
+  const auto cam = cameraPose({0, 0, 0.3}, 0.0, 0.0);
+  live.insertDepthFrame(renderFrame(sc.world, cam, 4, kRange), cam, kRange);
+  // 0.2 m ahead: the floor is below the view (seen from 0.54 m), but rays crossed the band.
+  EXPECT_FALSE(known(0.2, 0.0));
+  EXPECT_FALSE(unseen(0.2, 0.0));
+  // Beside the camera (66 degrees, outside the 43-degree half view), 0.6 m from the box face.
+  EXPECT_FALSE(known(0.2, 0.45));
+  EXPECT_TRUE(unseen(0.2, 0.45));
+  const auto cost = [&](double x, double y) {
+    int mx, my;
+    EXPECT_TRUE(cm.worldToMap(x, y, mx, my));
+    return int(cm.cost(mx, my));
+  };
+  const int unseen_cost = live.maps().costmap.params().unseen_cost;
+  EXPECT_GT(unseen_cost, int(live.params().unknown_cost));
+  EXPECT_GE(cost(0.2, 0.45), unseen_cost);  // planned through only where nothing else goes
+  EXPECT_LT(cost(0.2, 0.0), unseen_cost);
+  // Behind the box, occluded, within 1 m of its seen faces.
+  EXPECT_TRUE(unseen(1.6, 1.1));
+  // Unknown but far from anything known (behind the camera): left to the planners.
+  EXPECT_FALSE(known(-0.8, -2.0));
+  EXPECT_FALSE(unseen(-0.8, -2.0));
+  // Seen floor is known, never unseen.
+  EXPECT_TRUE(known(2.0, -0.5));
+  EXPECT_FALSE(unseen(2.0, -0.5));
+  expectEqualsFullRebuild(live);
+  // The robot standing there: its shrunk footprint is observed at once.
+  live.markTraversed({0.2, 0.45, 0.0}, sc.robot.ugv, 0.05);
+  EXPECT_FALSE(unseen(0.2, 0.45));
+  EXPECT_LT(cost(0.2, 0.45), unseen_cost);
+  EXPECT_TRUE(unseen(0.2, 0.45 + 0.5 * sc.robot.ugv.width));  // beyond the shrunk box
+  // ... and stays so through later updates.
+  const auto cam2 = cameraPose({0, 0, 0.3}, -0.3, 0.0);
+  live.insertDepthFrame(renderFrame(sc.world, cam2, 4, kRange), cam2, kRange);
+  EXPECT_FALSE(unseen(0.2, 0.45));
+  // Off: no layer at all.
+  LiveMapParams off = LiveMapParams::fromScenario(sc);
+  off.track_unseen = false;
+  EXPECT_FALSE(LiveMap(off).maps().costmap.costmap().tracksUnseen());
 }
 
 TEST(LiveMap, ReanchorRebuildsFromKeyframes) {
