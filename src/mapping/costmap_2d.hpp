@@ -56,10 +56,11 @@ class Costmap2D {
   /// Sets every cell to `c` (elevations untouched).
   void fill(std::uint8_t c);
 
-  /// Observation layer (a live map's; empty otherwise): true where the cell was never observed,
-  /// i.e. it has no occupied run, no free voxel in its driving band and was never driven over.
-  /// Its cost says nothing about this (unknown is drivable at a cost for planning); a local
-  /// planner that refuses to put the footprint on such cells reads it here.
+  /// Observation layer (a live map's; empty otherwise): true where a known obstacle may go on
+  /// unseen: the cell lies near one (CostmapParams::unseen_shadow), has no occupied run, no free
+  /// voxel in its driving band and was never stood on. The builder raises its cost
+  /// (CostmapParams::unseen_cost); a local planner that keeps the footprint off such cells
+  /// reads the flag here.
   bool tracksUnseen() const { return !unseen_.empty(); }
   bool unseen(int mx, int my) const { return !unseen_.empty() && unseen_[index(mx, my)] != 0; }
   void enableUnseenLayer() { unseen_.assign(costs_.size(), 1); }

@@ -37,8 +37,9 @@ struct OnlineMapParams {
   /// corrected poses (thinned to this map's ray density), as RTAB-Map re-assembles its grid
   /// from the optimised graph. Costs about one frame insertion per keyframe.
   bool reanchor_on_loop_closure = true;
-  /// Where the robot stands on the ground its footprint is observed (the observation layer the
-  /// local planner reads), shrunk by this much on every side for the pose's error, m.
+  /// Where the robot stands on the ground its footprint is observed (the live map's observation
+  /// layer and wall extension spare it), shrunk by this much on every side for the pose's
+  /// error, m.
   double standing_shrink_m = 0.05;
 };
 
