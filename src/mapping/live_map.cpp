@@ -350,7 +350,8 @@ LiveMap::LiveMap(const LiveMapParams& params)
             CostmapBuilder(params.bounds, params.ground_height, withPolicy(params.costmap, params)),
             std::nullopt, std::nullopt, 0},
       pending_occ_(emptyBox()),
-      pending_any_(emptyBox()) {
+      pending_any_(emptyBox()),
+      pending_field_(emptyBox()) {
   rebuildAll();
 }
 
@@ -500,8 +501,21 @@ void LiveMap::updateLayers(const core::Aabb& occ_box, const core::Aabb& any_box)
   if (params_.distance_field) {
     // Free <-> unknown matters to the field only when unknown blocks flight.
     const core::Aabb& box = params_.unknown_blocks_flight ? any_box : occ_box;
-    if (!isEmpty(box)) maps_.distance_field->update(maps_.occupancy, box);
+    if (isEmpty(box)) return;
+    if (params_.lazy_distance_field) {
+      pending_field_.min = pending_field_.min.cwiseMin(box.min);
+      pending_field_.max = pending_field_.max.cwiseMax(box.max);
+    } else {
+      maps_.distance_field->update(maps_.occupancy, box);
+    }
   }
+}
+
+bool LiveMap::syncDistanceField() {
+  if (!params_.distance_field || isEmpty(pending_field_)) return false;
+  maps_.distance_field->update(maps_.occupancy, pending_field_);
+  pending_field_ = emptyBox();
+  return true;
 }
 
 void LiveMap::reanchor(
@@ -524,7 +538,7 @@ void LiveMap::reanchor(
   maps_.occupancy = OccupancyMap(params_.costmap.resolution);
   for (const auto& [pose, pts] : keyframes)
     integrateDepthFrame(pts, pose, max_range_m);
-  pending_occ_ = pending_any_ = emptyBox();
+  pending_occ_ = pending_any_ = pending_field_ = emptyBox();
   rebuildAll();
   notify(params_.bounds);
 }

@@ -53,6 +53,12 @@ struct LiveMapParams {
   double surface_min_clearance = 0.39;  ///< UGV circumscribed radius (room to turn), m
   bool surfaces = true;
   bool distance_field = true;
+  /// Defer the distance field's updates until syncDistanceField(): the changed boxes are kept
+  /// and applied as one window update (equal to updating at every flush). The field is then
+  /// stale between syncs — for an owner that knows when the field is read (the roadmap and its
+  /// plans, flights), not for one that reads maps() at any time. The update is the costliest
+  /// layer (about 14 % of a full-stack mission's CPU) and nothing reads it while the robot drives.
+  bool lazy_distance_field = false;
   bool discretize = false;  ///< OctoMap's discretized insertion (one ray per end voxel)
   /// Endpoints are moved this far along their ray, m (< resolution / 2): an exact surface hit
   /// (simulated depth) then marks the voxel inside the surface, as the geometry fill does.
@@ -100,6 +106,9 @@ class LiveMap {
   /// touched) when no voxel changed class.
   bool flushLayers();
   bool hasPendingChanges() const;
+  /// lazy_distance_field: brings the distance field up to date with every flushed change; no
+  /// revision step. False when it already was.
+  bool syncDistanceField();
   /// Box of the voxels changed by integrations since the last flush (empty box when none).
   const core::Aabb& pendingRegion() const { return pending_any_; }
 
@@ -139,6 +148,7 @@ class LiveMap {
   std::uint64_t revision_ = 0;
   core::Aabb last_region_;
   core::Aabb pending_occ_, pending_any_;  ///< changed since the last flush (empty: min > max)
+  core::Aabb pending_field_;              ///< lazy_distance_field: flushed, not yet in the field
   double last_max_range_ = 6.0;
   std::function<void(const core::Aabb&)> callback_;
 };

@@ -46,6 +46,12 @@ void OnlineMap::reanchor(
   ++stats_.layer_updates;
 }
 
+void OnlineMap::syncDistanceField() {
+  const double t0 = core::threadCpuMs();
+  live_.syncDistanceField();
+  stats_.layers_ms += core::threadCpuMs() - t0;
+}
+
 bool OnlineMap::flushIfDue(double now_s) {
   if (now_s < last_flush_s_ + params_.layer_period_s || !live_.hasPendingChanges()) return false;
   last_flush_s_ = now_s;

@@ -70,6 +70,9 @@ class OnlineMap {
   /// Updates the layers when `now_s` is at least layer_period_s after the last update and
   /// something changed; true when the layers changed (the live map's callback has then run).
   bool flushIfDue(double now_s);
+  /// Brings the live map's distance field up to date (the stack defers it:
+  /// LiveMapParams::lazy_distance_field); its CPU counts as layer time.
+  void syncDistanceField();
   /// Rebuilds the map from keyframe depth clouds (optical frame, metres) at corrected poses;
   /// the layers are rebuilt too (mapping::LiveMap::reanchor).
   void reanchor(const std::vector<std::pair<core::Pose3, std::vector<Eigen::Vector3f>>>& keyframes);

@@ -169,7 +169,11 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
   std::unique_ptr<planning::MultiModalPlanner> live_mm;
   const double wall_start = wall.now();  // the given roadmap is built once per scenario
   if (online) {
-    online_map.emplace(mapping::LiveMapParams::fromScenario(sc), opt.online);
+    // The distance field is read by the roadmap and its plans only, never while driving: it is
+    // brought up to date whenever the executive is not driving (below).
+    mapping::LiveMapParams lp = mapping::LiveMapParams::fromScenario(sc);
+    lp.lazy_distance_field = true;
+    online_map.emplace(lp, opt.online);
     if (opt.policy == Policy::kEnergyOptimal) {
       const double t0 = core::threadCpuMs();
       live_mm = std::make_unique<planning::MultiModalPlanner>(sc, online_map->live().maps());
@@ -361,6 +365,7 @@ RunResult runSimMission(MissionWorld& mw, const RunOptions& opt) {
         ++out.map_changes;
         exec.notifyMapChanged("live map updated");
       }
+      if (online_map && exec.state() != mission::State::kDriving) online_map->syncDistanceField();
       // The roadmap follows the live map when the executive is about to plan on it. Rebuilt, not
       // repaired: on a lazy roadmap repairRoadmap validates every edge and adds nodes each time
       // (cast_arena, 78 repairs: 55 ms for the first, 5 s on average), a lazy build 40-50 ms.

@@ -386,6 +386,24 @@ TEST(LiveMap, ObservationLayerMarksUnseenCellsNearKnownObstacles) {
   EXPECT_FALSE(LiveMap(off).maps().costmap.costmap().tracksUnseen());
 }
 
+// A deferred distance field: untouched by flushes, equal to a rebuild once synced.
+TEST(LiveMap, LazyDistanceFieldEqualsRebuildOnceSynced) {
+  const world::Scenario sc = scenarioOf(baseSolids());
+  LiveMapParams p = LiveMapParams::fromScenario(sc);
+  p.lazy_distance_field = true;
+  LiveMap live(p);
+  const core::Vec3 probe(2.0, 0.0, 1.0);  // in view of every pose
+  const double before = live.maps().distance_field->distance(probe);
+  EXPECT_EQ(before, 0.0);  // unknown blocks flight
+  for (const auto& cam : poses())
+    live.insertDepthFrame(renderFrame(sc.world, cam, 6, kRange), cam, kRange);
+  EXPECT_EQ(live.maps().distance_field->distance(probe), before);  // deferred
+  EXPECT_TRUE(live.syncDistanceField());
+  EXPECT_GT(live.maps().distance_field->distance(probe), 0.3);
+  expectEqualsFullRebuild(live);
+  EXPECT_FALSE(live.syncDistanceField());  // nothing pending
+}
+
 TEST(LiveMap, ReanchorRebuildsFromKeyframes) {
   const world::Scenario sc = scenarioOf(baseSolids());
   std::vector<std::pair<core::Pose3, std::vector<Eigen::Vector3f>>> keyframes;
