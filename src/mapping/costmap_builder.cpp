@@ -96,27 +96,40 @@ CostmapBuilder::Window CostmapBuilder::windowOf(const core::Aabb& box, double pa
                      static_cast<int>(std::floor((box.max.y() + pad - o.y()) / res)));
 }
 
-void CostmapBuilder::project(const OccupancyMap& map, const Window& w) {
-  if (w.x0 > w.x1 || w.y0 > w.y1) return;
+CostmapBuilder::Window CostmapBuilder::leafCells(double cx, double cy, double h,
+                                                 const Window& w) const {
+  // Cells of `w` whose centres lie in [c - h, c + h).
   const double res = costmap_.resolution();
   const core::Vec2& o = costmap_.origin();
+  return {std::max(w.x0, int(std::ceil((cx - h - o.x()) / res - 0.5 - 1e-6))),
+          std::max(w.y0, int(std::ceil((cy - h - o.y()) / res - 0.5 - 1e-6))),
+          std::min(w.x1, int(std::ceil((cx + h - o.x()) / res - 0.5 - 1e-6)) - 1),
+          std::min(w.y1, int(std::ceil((cy + h - o.y()) / res - 0.5 - 1e-6)) - 1)};
+}
+
+std::pair<octomap::point3d, octomap::point3d> CostmapBuilder::bbxOf(const Window& w, double z0,
+                                                                    double z1) const {
+  // The window's columns, shrunk a little so that leaves of neighbouring cells stay out.
+  const double res = costmap_.resolution();
+  const core::Vec2& o = costmap_.origin();
+  return {octomap::point3d(float(o.x() + w.x0 * res + 1e-4), float(o.y() + w.y0 * res + 1e-4),
+                           float(z0)),
+          octomap::point3d(float(o.x() + (w.x1 + 1) * res - 1e-4),
+                           float(o.y() + (w.y1 + 1) * res - 1e-4), float(z1))};
+}
+
+void CostmapBuilder::project(const OccupancyMap& map, const Window& w) {
+  if (w.x0 > w.x1 || w.y0 > w.y1) return;
   const int wx = w.x1 - w.x0 + 1, wy = w.y1 - w.y0 + 1;
   const auto& tree = map.tree();
   // Occupied leaves over the window -> (cell, z span), bucketed per cell (counting sort).
   std::vector<std::pair<int, Span>> spans;
-  const octomap::point3d lo(float(o.x() + w.x0 * res + 1e-4), float(o.y() + w.y0 * res + 1e-4),
-                            float(z_min_));
-  const octomap::point3d hi(float(o.x() + (w.x1 + 1) * res - 1e-4),
-                            float(o.y() + (w.y1 + 1) * res - 1e-4), float(z_max_));
+  const auto [lo, hi] = bbxOf(w, z_min_, z_max_);
   for (auto it = tree.begin_leafs_bbx(lo, hi), end = tree.end_leafs_bbx(); it != end; ++it) {
     if (!tree.isNodeOccupied(*it)) continue;
     const double s = it.getSize(), h = 0.5 * s;
     const double cx = it.getX(), cy = it.getY(), cz = it.getZ();
-    // Cells whose centres lie in [c - h, c + h).
-    const int i0 = std::max(w.x0, int(std::ceil((cx - h - o.x()) / res - 0.5 - 1e-6)));
-    const int i1 = std::min(w.x1, int(std::ceil((cx + h - o.x()) / res - 0.5 - 1e-6)) - 1);
-    const int j0 = std::max(w.y0, int(std::ceil((cy - h - o.y()) / res - 0.5 - 1e-6)));
-    const int j1 = std::min(w.y1, int(std::ceil((cy + h - o.y()) / res - 0.5 - 1e-6)) - 1);
+    const auto [i0, j0, i1, j1] = leafCells(cx, cy, h, w);
     for (int j = j0; j <= j1; ++j) {
       for (int i = i0; i <= i1; ++i) {
         spans.push_back({(j - w.y0) * wx + (i - w.x0), {float(cz - h), float(cz + h)}});
@@ -180,8 +193,6 @@ std::uint8_t CostmapBuilder::baseCost(std::size_t idx, double d) const {
 
 void CostmapBuilder::scanBandFree(const OccupancyMap& map, const Window& w) {
   if (w.x0 > w.x1 || w.y0 > w.y1) return;
-  const double res = costmap_.resolution();
-  const core::Vec2& o = costmap_.origin();
   for (int j = w.y0; j <= w.y1; ++j) {
     for (int i = w.x0; i <= w.x1; ++i)
       band_free_[costmap_.index(i, j)] = 0;
@@ -189,17 +200,11 @@ void CostmapBuilder::scanBandFree(const OccupancyMap& map, const Window& w) {
   // Unknown columns are assumed at the ground height: their band is the one over it.
   const double z_lo = ground_height_ + params_.band_min, z_hi = ground_height_ + params_.band_max;
   const auto& tree = map.tree();
-  const octomap::point3d lo(float(o.x() + w.x0 * res + 1e-4), float(o.y() + w.y0 * res + 1e-4),
-                            float(z_lo));
-  const octomap::point3d hi(float(o.x() + (w.x1 + 1) * res - 1e-4),
-                            float(o.y() + (w.y1 + 1) * res - 1e-4), float(z_hi));
+  const auto [lo, hi] = bbxOf(w, z_lo, z_hi);
   for (auto it = tree.begin_leafs_bbx(lo, hi), end = tree.end_leafs_bbx(); it != end; ++it) {
     if (tree.isNodeOccupied(*it)) continue;
     const double h = 0.5 * it.getSize(), cx = it.getX(), cy = it.getY();
-    const int i0 = std::max(w.x0, int(std::ceil((cx - h - o.x()) / res - 0.5 - 1e-6)));
-    const int i1 = std::min(w.x1, int(std::ceil((cx + h - o.x()) / res - 0.5 - 1e-6)) - 1);
-    const int j0 = std::max(w.y0, int(std::ceil((cy - h - o.y()) / res - 0.5 - 1e-6)));
-    const int j1 = std::min(w.y1, int(std::ceil((cy + h - o.y()) / res - 0.5 - 1e-6)) - 1);
+    const auto [i0, j0, i1, j1] = leafCells(cx, cy, h, w);
     for (int j = j0; j <= j1; ++j) {
       for (int i = i0; i <= i1; ++i)
         band_free_[costmap_.index(i, j)] = 1;
@@ -208,24 +213,26 @@ void CostmapBuilder::scanBandFree(const OccupancyMap& map, const Window& w) {
 }
 
 void CostmapBuilder::observe(const Window& w) {
+  // Called right after inflate() wrote this window's costs: unseen cells only need raising.
   for (int j = w.y0; j <= w.y1; ++j) {
     for (int i = w.x0; i <= w.x1; ++i) {
       const std::size_t idx = costmap_.index(i, j);
-      setUnseenCell(i, j,
-                    raw_[idx] == kRawUnknown && traversed_[idx] == 0 && band_free_[idx] == 0 &&
-                        distance_[idx] < float(params_.unseen_shadow));
+      const bool unseen = raw_[idx] == kRawUnknown && traversed_[idx] == 0 &&
+                          band_free_[idx] == 0 && distance_[idx] < float(params_.unseen_shadow);
+      costmap_.setUnseen(i, j, unseen);
+      std::uint8_t& c = costmap_.data()[idx];
+      if (unseen && c < kInscribedInflatedObstacle) c = std::max(c, params_.unseen_cost);
     }
   }
 }
 
-void CostmapBuilder::setUnseenCell(int i, int j, bool unseen) {
-  costmap_.setUnseen(i, j, unseen);
-  // The cost the projection and inflation gave it (distance_ saturates beyond the inflation
-  // radius, where the cost is 0 either way), raised where unseen.
+void CostmapBuilder::clearUnseenCell(int i, int j) {
+  if (!costmap_.unseen(i, j)) return;
+  costmap_.setUnseen(i, j, false);
+  // Back to the cost projection and inflation gave it (distance_ saturates beyond the
+  // inflation radius, where the cost is 0 either way).
   const std::size_t idx = costmap_.index(i, j);
-  std::uint8_t c = baseCost(idx, distance_[idx]);
-  if (unseen && c < kInscribedInflatedObstacle) c = std::max(c, params_.unseen_cost);
-  costmap_.data()[idx] = c;
+  costmap_.data()[idx] = baseCost(idx, distance_[idx]);
 }
 
 bool CostmapBuilder::markTraversed(const core::Pose2& pose, const robot::BoxSize& footprint,
@@ -249,7 +256,7 @@ bool CostmapBuilder::markTraversed(const core::Pose2& pose, const robot::BoxSize
       std::uint8_t& t = traversed_[costmap_.index(i, j)];
       changed = changed || t == 0;
       t = 1;
-      setUnseenCell(i, j, false);
+      clearUnseenCell(i, j);
     }
   }
   return changed;

@@ -13,7 +13,10 @@
 
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
+
+#include <octomap/octomap_types.h>
 
 #include "core/geometry.hpp"
 #include "mapping/costmap_2d.hpp"
@@ -111,7 +114,9 @@ class CostmapBuilder {
   void project(const OccupancyMap& map, const Window& w);
   void scanBandFree(const OccupancyMap& map, const Window& w);
   void observe(const Window& w);
-  void setUnseenCell(int i, int j, bool unseen);
+  void clearUnseenCell(int i, int j);  // markTraversed: the base cost back
+  Window leafCells(double cx, double cy, double half_size, const Window& w) const;
+  std::pair<octomap::point3d, octomap::point3d> bbxOf(const Window& w, double z0, double z1) const;
   std::uint8_t baseCost(std::size_t idx, double distance) const;  // projection + inflation
   void applySteps(const Window& w);
   void inflate(const Window& write);
